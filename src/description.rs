@@ -1,0 +1,287 @@
+//! Writes `modelDescription.xml` from the variable table with serde + quick-xml.
+
+use serde::Serialize;
+
+use crate::variables::{
+    self, Causality, FMI_VERSION, LOG_CATEGORIES, MODEL_IDENTIFIER, MODEL_NAME, PERCENT, Start,
+    VARIABLES, VarType, Variable,
+};
+
+/// The default experiment: the ISA dynamic test's length, on the ISA communication grid.
+pub const DEFAULT_STOP_TIME: f64 = 10.0;
+pub const DEFAULT_STEP_SIZE: f64 = 0.01;
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct ModelDescription {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'static str,
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@version")]
+    version: &'static str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: String,
+    #[serde(rename = "@variableNamingConvention")]
+    variable_naming_convention: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    number_of_event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: UnitDefinitions,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    can_handle_variable_communication_step_size: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    can_interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    can_run_asynchronuously: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit")]
+    units: Vec<Unit>,
+}
+
+#[derive(Serialize)]
+struct Unit {
+    #[serde(rename = "@name")]
+    name: &'static str,
+}
+
+#[derive(Serialize)]
+struct LogCategories {
+    #[serde(rename = "Category")]
+    categories: Vec<Category>,
+}
+
+#[derive(Serialize)]
+struct Category {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start_time: f64,
+    #[serde(rename = "@stopTime")]
+    stop_time: f64,
+    #[serde(rename = "@stepSize")]
+    step_size: f64,
+}
+
+#[derive(Serialize)]
+struct ModelVariables {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariable>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariable {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
+    real: Option<TypeAttributes>,
+    #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
+    integer: Option<TypeAttributes>,
+    #[serde(rename = "Boolean", skip_serializing_if = "Option::is_none")]
+    boolean: Option<TypeAttributes>,
+}
+
+/// The attributes of `<Real>`, `<Integer>` or `<Boolean>`; absent ones are left out.
+#[derive(Serialize, Default)]
+struct TypeAttributes {
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<String>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<String>,
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Outputs")]
+    outputs: Unknowns,
+    #[serde(rename = "InitialUnknowns")]
+    initial_unknowns: Unknowns,
+}
+
+#[derive(Serialize)]
+struct Unknowns {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<Unknown>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@index")]
+    index: usize,
+    #[serde(rename = "@dependencies")]
+    dependencies: String,
+}
+
+fn scalar_variable(v: &Variable) -> ScalarVariable {
+    let bound = |b: Option<f64>| match v.var_type {
+        VarType::Integer => b.map(|x| format!("{}", x as i64)),
+        _ => b.map(|x| format!("{x}")),
+    };
+    let attributes = TypeAttributes {
+        unit: v.unit,
+        start: v.start.map(|s| match s {
+            Start::Real(x) => format!("{x}"),
+            Start::Integer(n) => format!("{n}"),
+        }),
+        min: bound(v.min),
+        max: bound(v.max),
+    };
+    let (mut real, mut integer, mut boolean) = (None, None, None);
+    match v.var_type {
+        VarType::Real => real = Some(attributes),
+        VarType::Integer => integer = Some(attributes),
+        VarType::Boolean => boolean = Some(attributes),
+    }
+    ScalarVariable {
+        name: v.name,
+        value_reference: v.vr,
+        description: v.description,
+        causality: v.causality.as_str(),
+        variability: v.variability.as_str(),
+        real,
+        integer,
+        boolean,
+    }
+}
+
+fn indices(vrs: &[u32]) -> String {
+    vrs.iter()
+        .filter_map(|&vr| variables::index_of(vr))
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn model_structure() -> ModelStructure {
+    let outputs = || {
+        VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+    };
+    ModelStructure {
+        outputs: Unknowns {
+            unknowns: outputs()
+                .filter_map(|v| variables::index_of(v.vr))
+                .map(|index| Unknown {
+                    index,
+                    dependencies: String::new(),
+                })
+                .collect(),
+        },
+        initial_unknowns: Unknowns {
+            unknowns: outputs()
+                .filter_map(|v| {
+                    variables::index_of(v.vr).map(|index| Unknown {
+                        index,
+                        dependencies: indices(v.initial_depends_on),
+                    })
+                })
+                .collect(),
+        },
+    }
+}
+
+/// The complete `modelDescription.xml` text.
+pub fn model_description_xml() -> Result<String, quick_xml::SeError> {
+    let description = ModelDescription {
+        fmi_version: FMI_VERSION,
+        model_name: MODEL_NAME,
+        guid: variables::guid(),
+        description: "A sticky control valve: OP (controller output) in, MV (stem position) out, \
+                      with the revised binary-tree stiction model (Li et al. 2015) or an older \
+                      published model",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: format!("stiction_valve {}", env!("CARGO_PKG_VERSION")),
+        variable_naming_convention: "flat",
+        number_of_event_indicators: 0,
+        co_simulation: CoSimulation {
+            model_identifier: MODEL_IDENTIFIER,
+            can_handle_variable_communication_step_size: true,
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        },
+        unit_definitions: UnitDefinitions {
+            units: vec![Unit { name: PERCENT }],
+        },
+        log_categories: LogCategories {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|&(name, description)| Category { name, description })
+                .collect(),
+        },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: DEFAULT_STOP_TIME,
+            step_size: DEFAULT_STEP_SIZE,
+        },
+        model_variables: ModelVariables {
+            variables: VARIABLES.iter().map(scalar_variable).collect(),
+        },
+        model_structure: model_structure(),
+    };
+    let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let mut serializer = quick_xml::se::Serializer::new(&mut xml);
+    serializer.indent(' ', 2);
+    description.serialize(serializer)?;
+    xml.push('\n');
+    Ok(xml)
+}

@@ -1,0 +1,722 @@
+//! The 34 functions of the FMI 2.0 common and Co-Simulation API.
+
+use std::ffi::{CStr, c_char, c_int};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use fmi_sys::fmi2::{
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
+    fmi2Real, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2OK, fmi2StatusKind,
+    fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2Terminated, fmi2String, fmi2Type,
+    fmi2Type_fmi2CoSimulation, fmi2ValueReference,
+};
+
+use super::component::{Component, SavedState, guard, slice, slice_mut};
+use super::logger::Logger;
+use crate::saved_state;
+use crate::slave::Slave;
+use crate::state_machine::Call;
+use crate::variables::{self, FMI_VERSION};
+
+/// A C string argument as text; `None` for NULL.
+///
+/// # Safety
+/// A non-null `s` must be NUL-terminated.
+unsafe fn text(s: fmi2String) -> Option<String> {
+    if s.is_null() {
+        None
+    } else {
+        // SAFETY: non-null and NUL-terminated as the FMI standard requires.
+        Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+    }
+}
+
+fn null_argument(component: &Component, call: Call, what: &str) -> fmi2Status {
+    component.fail(&format!("{}: {what} is a NULL pointer", call.name()))
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    const _: () = assert!(FMI_VERSION.len() == 3);
+    c"2.0".as_ptr()
+}
+
+/// # Safety
+/// Arguments as the FMI 2.0 standard defines them.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    _fmu_resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let made = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: the master passes NULL or a valid callback struct.
+        let functions = unsafe { functions.as_ref() };
+        // SAFETY: NULL or NUL-terminated strings.
+        let (name, guid) = unsafe { (text(instance_name), text(fmu_guid)) };
+        let name_text = name.clone().unwrap_or_else(|| "StictionValve".into());
+        let logger = Logger::new(
+            functions.and_then(|f| f.logger),
+            functions.map_or(std::ptr::null_mut(), |f| f.componentEnvironment),
+            &name_text,
+            logging_on != 0,
+        );
+        let refuse = |message: String| {
+            logger.error(&format!("fmi2Instantiate: {message}"));
+            std::ptr::null_mut()
+        };
+        if functions.is_none() {
+            return std::ptr::null_mut();
+        }
+        if name.as_deref().is_none_or(str::is_empty) {
+            return refuse("instanceName is NULL or empty".into());
+        }
+        if fmu_type != fmi2Type_fmi2CoSimulation {
+            return refuse(format!(
+                "fmuType {fmu_type} is not fmi2CoSimulation: StictionValve is a Co-Simulation FMU only"
+            ));
+        }
+        let expected = variables::guid();
+        match guid {
+            Some(g) if g == expected => Component::into_raw(Slave::new(), logger),
+            Some(g) => refuse(format!(
+                "GUID {g} does not match this FMU's {expected}: the modelDescription.xml is not this binary's"
+            )),
+            None => refuse("fmuGUID is NULL".into()),
+        }
+    }));
+    made.unwrap_or(std::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` is NULL or an instance from fmi2Instantiate that is not used afterwards.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    // SAFETY: NULL or an instance of this FMU.
+    if unsafe { Component::from_raw(c) }.is_some() {
+        // SAFETY: checked live above; the master does not use it after this call.
+        let _ = catch_unwind(|| unsafe { Component::free(c) });
+    }
+}
+
+/// # Safety
+/// Arguments as the FMI 2.0 standard defines them.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n_categories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    let call = Call::SetDebugLogging;
+    guard(c, call, |component| {
+        if let Err(e) = component.slave.require(call) {
+            return component.status(Err(e));
+        }
+        // SAFETY: an array of n_categories strings, or NULL.
+        let Some(raw) = (unsafe { slice(categories, n_categories) }) else {
+            return null_argument(component, call, "categories");
+        };
+        // SAFETY: each entry is NULL or NUL-terminated.
+        let names: Option<Vec<String>> = raw.iter().map(|&s| unsafe { text(s) }).collect();
+        let Some(names) = names else {
+            return null_argument(component, call, "a category name");
+        };
+        match component.logger.set_categories(logging_on != 0, &names) {
+            Ok(()) => fmi2Status_fmi2OK,
+            Err(e) => component.fail(&format!("{}: {e}", call.name())),
+        }
+    })
+}
+
+/// # Safety
+/// Arguments as the FMI 2.0 standard defines them.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    _tolerance_defined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    guard(c, Call::SetupExperiment, |component| {
+        let stop = (stop_time_defined != 0).then_some(stop_time);
+        let result = component.slave.setup_experiment(start_time, stop);
+        component.status(result)
+    })
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    guard(c, Call::EnterInitializationMode, |component| {
+        let result = component.slave.enter_initialization_mode();
+        component.status(result)
+    })
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    guard(c, Call::ExitInitializationMode, |component| {
+        let result = component.slave.exit_initialization_mode();
+        if result.is_ok()
+            && component.logger.is_enabled(super::logger::EVENTS)
+            && let Some(running) = component.slave.running()
+        {
+            component.logger.event(&format!(
+                "initialised: model {}, fs = {}, fd = {}, valve at rest at MV = {}",
+                running.valve.kind().name(),
+                running.friction.fs(),
+                running.friction.fd(),
+                running.valve.output().mv
+            ));
+        }
+        component.status(result)
+    })
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    guard(c, Call::Terminate, |component| {
+        let result = component.slave.terminate();
+        component.status(result)
+    })
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    guard(c, Call::Reset, |component| {
+        let result = component.slave.reset();
+        component.status(result)
+    })
+}
+
+/// Generates the typed get and set entry points: check the arrays, convert, call the slave.
+macro_rules! get_set {
+    ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
+     $slave_get:ident, $slave_set:ident, $to_c:expr, $from_c:expr, $zero:expr) => {
+        /// # Safety
+        /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $get(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *mut $c_type,
+        ) -> fmi2Status {
+            guard(c, $get_call, |component| {
+                // SAFETY: the master passes arrays of nvr elements.
+                let (Some(vrs), Some(out)) =
+                    (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
+                else {
+                    return null_argument(component, $get_call, "vr or value");
+                };
+                let mut values = vec![$zero; nvr];
+                let result = component.slave.$slave_get(vrs, &mut values);
+                if result.is_ok() {
+                    for (o, v) in out.iter_mut().zip(values) {
+                        *o = $to_c(v);
+                    }
+                }
+                component.status(result)
+            })
+        }
+
+        /// # Safety
+        /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $set(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $c_type,
+        ) -> fmi2Status {
+            guard(c, $set_call, |component| {
+                // SAFETY: the master passes arrays of nvr elements.
+                let (Some(vrs), Some(input)) =
+                    (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
+                else {
+                    return null_argument(component, $set_call, "vr or value");
+                };
+                let values: Vec<_> = input.iter().map(|&v| $from_c(v)).collect();
+                let result = component.slave.$slave_set(vrs, &values);
+                component.status(result)
+            })
+        }
+    };
+}
+
+get_set!(
+    fmi2GetReal,
+    fmi2SetReal,
+    fmi2Real,
+    Call::GetReal,
+    Call::SetReal,
+    get_reals,
+    set_reals,
+    |v: f64| v,
+    |v: f64| v,
+    0.0
+);
+get_set!(
+    fmi2GetInteger,
+    fmi2SetInteger,
+    fmi2Integer,
+    Call::GetInteger,
+    Call::SetInteger,
+    get_integers,
+    set_integers,
+    |v: i32| v,
+    |v: i32| v,
+    0
+);
+get_set!(
+    fmi2GetBoolean,
+    fmi2SetBoolean,
+    fmi2Boolean,
+    Call::GetBoolean,
+    Call::SetBoolean,
+    get_booleans,
+    set_booleans,
+    |v: bool| c_int::from(v),
+    |v: c_int| v != 0,
+    false
+);
+
+/// The FMU has no String variables: only an empty request succeeds.
+fn no_strings(
+    component: &Component,
+    call: Call,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+) -> fmi2Status {
+    if let Err(e) = component.slave.require(call) {
+        return component.status(Err(e));
+    }
+    if nvr == 0 {
+        return fmi2Status_fmi2OK;
+    }
+    let first = if vr.is_null() {
+        "NULL".to_string()
+    } else {
+        // SAFETY: non-null, an array of nvr >= 1 elements.
+        unsafe { *vr }.to_string()
+    };
+    component.fail(&format!(
+        "{}: unknown value reference {first}: StictionValve has no String variables",
+        call.name()
+    ))
+}
+
+/// # Safety
+/// Arrays of `nvr` elements, or NULL when `nvr` is 0.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    guard(c, Call::GetString, |component| {
+        no_strings(component, Call::GetString, vr, nvr)
+    })
+}
+
+/// # Safety
+/// Arrays of `nvr` elements, or NULL when `nvr` is 0.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    _value: *const fmi2String,
+) -> fmi2Status {
+    guard(c, Call::SetString, |component| {
+        no_strings(component, Call::SetString, vr, nvr)
+    })
+}
+
+/// # Safety
+/// `state` points to an `fmi2FMUstate` that is NULL or a state of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    let call = Call::GetFmuState;
+    guard(c, call, |component| {
+        if let Err(e) = component.slave.require(call) {
+            return component.status(Err(e));
+        }
+        // SAFETY: the master passes a pointer to its fmi2FMUstate variable, or NULL.
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return null_argument(component, call, "FMUstate");
+        };
+        let snapshot = component.slave.snapshot();
+        // SAFETY: *slot is NULL or a state this FMU returned earlier.
+        match unsafe { SavedState::from_raw(*slot) } {
+            Some(existing) => existing.slave = snapshot,
+            None if slot.is_null() => *slot = SavedState::into_raw(snapshot),
+            None => return component.fail("fmi2GetFMUstate: *FMUstate is not a state of this FMU"),
+        }
+        fmi2Status_fmi2OK
+    })
+}
+
+/// # Safety
+/// `state` is NULL or a state of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    let call = Call::SetFmuState;
+    guard(c, call, |component| {
+        if let Err(e) = component.slave.require(call) {
+            return component.status(Err(e));
+        }
+        // SAFETY: NULL or a state this FMU returned.
+        match unsafe { SavedState::from_raw(state) } {
+            Some(saved) => {
+                component.slave.restore(&saved.slave);
+                fmi2Status_fmi2OK
+            }
+            None => component.fail("fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU"),
+        }
+    })
+}
+
+/// # Safety
+/// `state` points to an `fmi2FMUstate` that is NULL or a state of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let call = Call::FreeFmuState;
+    guard(c, call, |component| {
+        if let Err(e) = component.slave.require(call) {
+            return component.status(Err(e));
+        }
+        // SAFETY: the master passes a pointer to its fmi2FMUstate variable, or NULL.
+        let Some(slot) = (unsafe { state.as_mut() }) else {
+            return null_argument(component, call, "FMUstate");
+        };
+        if slot.is_null() {
+            return fmi2Status_fmi2OK;
+        }
+        // SAFETY: a non-null state from this FMU.
+        if unsafe { SavedState::from_raw(*slot) }.is_none() {
+            return component.fail("fmi2FreeFMUstate: *FMUstate is not a state of this FMU");
+        }
+        // SAFETY: checked live above; the slot is cleared so it is not used again.
+        unsafe { SavedState::free(*slot) };
+        *slot = std::ptr::null_mut();
+        fmi2Status_fmi2OK
+    })
+}
+
+/// # Safety
+/// `state` is a state of this FMU; `size` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    let call = Call::SerializedFmuStateSize;
+    guard(c, call, |component| {
+        if let Err(e) = component.slave.require(call) {
+            return component.status(Err(e));
+        }
+        // SAFETY: NULL or a state of this FMU; size NULL or writable.
+        let (Some(saved), Some(size)) = (unsafe { SavedState::from_raw(state) }, unsafe {
+            size.as_mut()
+        }) else {
+            return component.fail(
+                "fmi2SerializedFMUstateSize: FMUstate is not a state of this FMU, or size is NULL",
+            );
+        };
+        *size = saved_state::to_bytes(&saved.slave).len();
+        fmi2Status_fmi2OK
+    })
+}
+
+/// # Safety
+/// `state` is a state of this FMU; `bytes` has room for `size` bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    let call = Call::SerializeFmuState;
+    guard(c, call, |component| {
+        if let Err(e) = component.slave.require(call) {
+            return component.status(Err(e));
+        }
+        // SAFETY: NULL or a state of this FMU.
+        let Some(saved) = (unsafe { SavedState::from_raw(state) }) else {
+            return component.fail("fmi2SerializeFMUstate: FMUstate is not a state of this FMU");
+        };
+        let serialized = saved_state::to_bytes(&saved.slave);
+        if size < serialized.len() {
+            return component.fail(&format!(
+                "fmi2SerializeFMUstate: size {size} is less than the {} bytes needed",
+                serialized.len()
+            ));
+        }
+        // SAFETY: the master promises `size` writable bytes.
+        let Some(out) = (unsafe { slice_mut(bytes as *mut u8, serialized.len()) }) else {
+            return null_argument(component, call, "serializedState");
+        };
+        out.copy_from_slice(&serialized);
+        fmi2Status_fmi2OK
+    })
+}
+
+/// # Safety
+/// `bytes` holds `size` readable bytes; `state` points to an `fmi2FMUstate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let call = Call::DeSerializeFmuState;
+    guard(c, call, |component| {
+        if let Err(e) = component.slave.require(call) {
+            return component.status(Err(e));
+        }
+        // SAFETY: the master passes `size` readable bytes and a pointer to its state variable.
+        let (Some(input), Some(slot)) = (unsafe { slice(bytes as *const u8, size) }, unsafe {
+            state.as_mut()
+        }) else {
+            return null_argument(component, call, "serializedState or FMUstate");
+        };
+        let slave = match saved_state::from_bytes(input) {
+            Ok(slave) => slave,
+            Err(e) => return component.fail(&format!("{}: {e}", call.name())),
+        };
+        // SAFETY: *slot is NULL or a state this FMU returned.
+        match unsafe { SavedState::from_raw(*slot) } {
+            Some(existing) => existing.slave = slave,
+            None => *slot = SavedState::into_raw(slave),
+        }
+        fmi2Status_fmi2OK
+    })
+}
+
+fn unsupported(component: &Component, call: Call, why: &str) -> fmi2Status {
+    if let Err(e) = component.slave.require(call) {
+        return component.status(Err(e));
+    }
+    component.fail(&format!("{} is not supported: {why}", call.name()))
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _v_unknown_ref: *const fmi2ValueReference,
+    _n_unknown: usize,
+    _v_known_ref: *const fmi2ValueReference,
+    _n_known: usize,
+    _dv_known: *const fmi2Real,
+    _dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    let call = Call::GetDirectionalDerivative;
+    guard(c, call, |component| {
+        unsupported(
+            component,
+            call,
+            "providesDirectionalDerivative is false (MV has no feedthrough)",
+        )
+    })
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    let call = Call::SetRealInputDerivatives;
+    guard(c, call, |component| {
+        unsupported(component, call, "canInterpolateInputs is false")
+    })
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    let call = Call::GetRealOutputDerivatives;
+    guard(c, call, |component| {
+        unsupported(component, call, "maxOutputDerivativeOrder is 0")
+    })
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    current_communication_point: fmi2Real,
+    communication_step_size: fmi2Real,
+    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+) -> fmi2Status {
+    guard(c, Call::DoStep, |component| {
+        match component
+            .slave
+            .do_step(current_communication_point, communication_step_size)
+        {
+            Ok(report) => {
+                if report.before.stuck != report.after.stuck
+                    && component.logger.is_enabled(super::logger::EVENTS)
+                {
+                    let what = if report.after.stuck {
+                        "sticks"
+                    } else {
+                        "breaks away"
+                    };
+                    component.logger.event(&format!(
+                        "t = {}: the valve {what}: MV {} -> {} %",
+                        report.time, report.before.mv, report.after.mv
+                    ));
+                }
+                fmi2Status_fmi2OK
+            }
+            Err(e) => component.status(Err(e)),
+        }
+    })
+}
+
+/// # Safety
+/// `c` is NULL or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    let call = Call::CancelStep;
+    guard(c, call, |component| {
+        component.fail(
+            "fmi2CancelStep: there is no step to cancel; fmi2DoStep never returns fmi2Pending",
+        )
+    })
+}
+
+/// Checks the state and the output pointer of a status query, then answers it.
+fn status_query<T>(
+    component: &Component,
+    value: *mut T,
+    answer: impl FnOnce(&Component) -> Option<T>,
+) -> fmi2Status {
+    let call = Call::GetStatus;
+    if let Err(e) = component.slave.require(call) {
+        return component.status(Err(e));
+    }
+    // SAFETY: the master passes NULL or a writable pointer.
+    let Some(out) = (unsafe { value.as_mut() }) else {
+        return null_argument(component, call, "value");
+    };
+    match answer(component) {
+        Some(v) => {
+            *out = v;
+            fmi2Status_fmi2OK
+        }
+        // The standard's answer for information the slave cannot give: steps are synchronous.
+        None => fmi2Status_fmi2Discard,
+    }
+}
+
+/// # Safety
+/// `value` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    guard(c, Call::GetStatus, |component| {
+        status_query(component, value, |_| None)
+    })
+}
+
+/// # Safety
+/// `value` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    guard(c, Call::GetStatus, |component| {
+        status_query(component, value, |component| {
+            (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then(|| component.slave.time())
+        })
+    })
+}
+
+/// # Safety
+/// `value` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    guard(c, Call::GetStatus, |component| {
+        status_query(component, value, |_| None)
+    })
+}
+
+/// # Safety
+/// `value` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    guard(c, Call::GetStatus, |component| {
+        // The FMU never asks the master to stop.
+        status_query(component, value, |_| {
+            (kind == fmi2StatusKind_fmi2Terminated).then_some(0)
+        })
+    })
+}
+
+/// # Safety
+/// `value` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    guard(c, Call::GetStatus, |component| {
+        status_query(component, value, |_| None)
+    })
+}

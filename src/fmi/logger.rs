@@ -1,0 +1,110 @@
+//! Passing messages to the master's logger callback, by log category.
+
+use std::ffi::{CString, c_char};
+
+use fmi_sys::fmi2::{
+    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Error,
+    fmi2Status_fmi2Fatal, fmi2Status_fmi2OK,
+};
+
+use crate::variables::LOG_CATEGORIES;
+
+pub const EVENTS: &str = "logEvents";
+pub const ERROR: &str = "logStatusError";
+pub const FATAL: &str = "logStatusFatal";
+
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    /// One switch per entry of [`LOG_CATEGORIES`].
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+/// A C string from any text: interior NULs become spaces so nothing is cut or lost.
+pub fn c_string(text: &str) -> CString {
+    CString::new(text.replace('\0', " ")).unwrap_or_default()
+}
+
+fn category_index(name: &str) -> Option<usize> {
+    LOG_CATEGORIES.iter().position(|(n, _)| *n == name)
+}
+
+impl Logger {
+    /// With logging off only the status categories are on: errors are always worth reporting.
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        let mut enabled = [true; LOG_CATEGORIES.len()];
+        if !logging_on {
+            for (switch, (name, _)) in enabled.iter_mut().zip(LOG_CATEGORIES) {
+                *switch = *name != EVENTS;
+            }
+        }
+        Self {
+            callback,
+            environment,
+            instance_name: c_string(instance_name),
+            enabled,
+        }
+    }
+
+    pub fn is_enabled(&self, category: &str) -> bool {
+        self.callback.is_some() && category_index(category).is_some_and(|i| self.enabled[i])
+    }
+
+    /// `fmi2SetDebugLogging`: no names means every category; an unknown name changes nothing.
+    pub fn set_categories(&mut self, on: bool, names: &[String]) -> Result<(), String> {
+        if names.is_empty() {
+            self.enabled = [on; LOG_CATEGORIES.len()];
+            return Ok(());
+        }
+        let indices = names
+            .iter()
+            .map(|n| category_index(n).ok_or_else(|| format!("unknown log category \"{n}\"")))
+            .collect::<Result<Vec<_>, _>>()?;
+        for i in indices {
+            self.enabled[i] = on;
+        }
+        Ok(())
+    }
+
+    pub fn log(&self, status: fmi2Status, category: &str, message: &str) {
+        if !self.is_enabled(category) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let category = c_string(category);
+        let message = c_string(message);
+        const FORMAT: &[u8] = b"%s\0";
+        // SAFETY: the master gave this callback for this purpose; the format is "%s" with one
+        // NUL-terminated string argument, so a '%' in the message is never interpreted.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                FORMAT.as_ptr() as *const c_char,
+                message.as_ptr(),
+            );
+        }
+    }
+
+    pub fn event(&self, message: &str) {
+        self.log(fmi2Status_fmi2OK, EVENTS, message);
+    }
+
+    pub fn error(&self, message: &str) {
+        self.log(fmi2Status_fmi2Error, ERROR, message);
+    }
+
+    pub fn fatal(&self, message: &str) {
+        self.log(fmi2Status_fmi2Fatal, FATAL, message);
+    }
+}

@@ -1,0 +1,214 @@
+//! The serialized FMU state: a versioned, self-checking byte layout (little-endian).
+//!
+//! ```text
+//! magic "SVSTATE\0" | version u16 | interface digest u128 | body length u32 | body | check u64
+//! body: machine state u8 | model i32 | fs, fd, op, time f64 | has stop u8 | stop f64
+//!       | running u8 [ | model kind u8 | word count u8 | words f64... ]
+//! ```
+//! The interface digest rejects states of another FMU or another interface version; the check
+//! (FNV-1a over all bytes before it) rejects corrupt ones. Every field is validated on reading.
+
+use crate::model::{Friction, ModelKind, Valve};
+use crate::slave::{Running, Slave};
+use crate::state_machine::MachineState;
+use crate::variables::{self, fnv1a_128};
+
+const MAGIC: &[u8; 8] = b"SVSTATE\0";
+pub const FORMAT_VERSION: u16 = 1;
+
+fn interface_digest() -> u128 {
+    fnv1a_128(variables::guid().as_bytes())
+}
+
+fn check(bytes: &[u8]) -> u64 {
+    fnv1a_128(bytes) as u64
+}
+
+pub fn to_bytes(slave: &Slave) -> Vec<u8> {
+    let mut body = Vec::with_capacity(96);
+    body.push(slave.state.code());
+    body.extend(slave.model.to_le_bytes());
+    for x in [slave.fs, slave.fd, slave.op, slave.time] {
+        body.extend(x.to_le_bytes());
+    }
+    body.push(u8::from(slave.stop_time.is_some()));
+    body.extend(slave.stop_time.unwrap_or(0.0).to_le_bytes());
+    match &slave.running {
+        None => body.push(0),
+        Some(running) => {
+            body.push(1);
+            body.push(running.valve.kind().code() as u8);
+            let mut words = Vec::new();
+            running.valve.save(&mut words);
+            body.push(words.len() as u8);
+            for w in words {
+                body.extend(w.to_le_bytes());
+            }
+        }
+    }
+    let mut bytes = Vec::with_capacity(body.len() + 38);
+    bytes.extend(MAGIC);
+    bytes.extend(FORMAT_VERSION.to_le_bytes());
+    bytes.extend(interface_digest().to_le_bytes());
+    bytes.extend((body.len() as u32).to_le_bytes());
+    bytes.extend(body);
+    let sum = check(&bytes);
+    bytes.extend(sum.to_le_bytes());
+    bytes
+}
+
+/// Reads fields off the front of a byte slice.
+struct Reader<'a> {
+    bytes: &'a [u8],
+}
+
+impl<'a> Reader<'a> {
+    fn take<const N: usize>(&mut self) -> Result<[u8; N], String> {
+        let (head, rest) = self
+            .bytes
+            .split_first_chunk::<N>()
+            .ok_or("the byte string is truncated")?;
+        self.bytes = rest;
+        Ok(*head)
+    }
+
+    fn u8(&mut self) -> Result<u8, String> {
+        Ok(self.take::<1>()?[0])
+    }
+
+    fn flag(&mut self, what: &str) -> Result<bool, String> {
+        match self.u8()? {
+            0 => Ok(false),
+            1 => Ok(true),
+            other => Err(format!("{what} flag is {other}, not 0 or 1")),
+        }
+    }
+
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.take()?))
+    }
+}
+
+/// Parses and validates a serialized state; the error says what is wrong with it.
+pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
+    let Some((signed, sum)) = bytes.split_last_chunk::<8>() else {
+        return Err("the byte string is too short to be a StictionValve state".into());
+    };
+    let mut reader = Reader { bytes: signed };
+    if &reader.take::<8>()? != MAGIC {
+        return Err("it is not a StictionValve FMU state (wrong magic bytes)".into());
+    }
+    let version = u16::from_le_bytes(reader.take()?);
+    if version != FORMAT_VERSION {
+        return Err(format!(
+            "state format version {version} is not supported (this FMU reads {FORMAT_VERSION})"
+        ));
+    }
+    if u128::from_le_bytes(reader.take()?) != interface_digest() {
+        return Err("the state was saved by an FMU with another interface (GUID)".into());
+    }
+    let body_len = u32::from_le_bytes(reader.take()?) as usize;
+    if body_len != reader.bytes.len() {
+        return Err(format!(
+            "the body length {body_len} does not match the {} bytes present",
+            reader.bytes.len()
+        ));
+    }
+    if check(signed) != u64::from_le_bytes(*sum) {
+        return Err("the check sum does not match: the bytes are corrupt".into());
+    }
+    let state_code = reader.u8()?;
+    let state = MachineState::from_code(state_code)
+        .ok_or_else(|| format!("machine state code {state_code} is unknown"))?;
+    let model = i32::from_le_bytes(reader.take()?);
+    let (fs, fd, op, time) = (reader.f64()?, reader.f64()?, reader.f64()?, reader.f64()?);
+    let has_stop = reader.flag("stop time")?;
+    let stop = reader.f64()?;
+    let running = if reader.flag("running")? {
+        let kind_code = reader.u8()?;
+        let kind = ModelKind::from_code(i32::from(kind_code))
+            .ok_or_else(|| format!("model kind {kind_code} is unknown"))?;
+        let count = usize::from(reader.u8()?);
+        let words = (0..count)
+            .map(|_| reader.f64())
+            .collect::<Result<Vec<_>, _>>()?;
+        let friction =
+            Friction::new(fs, fd).map_err(|e| format!("the saved friction is invalid: {e}"))?;
+        let valve = Valve::restore(kind, &words)
+            .ok_or_else(|| format!("the saved {} model state is invalid", kind.name()))?;
+        Some(Running { friction, valve })
+    } else {
+        None
+    };
+    if !reader.bytes.is_empty() {
+        return Err(format!(
+            "{} unexpected bytes after the state",
+            reader.bytes.len()
+        ));
+    }
+    if !time.is_finite() || (has_stop && !stop.is_finite()) {
+        return Err("the saved time is not finite".into());
+    }
+    if ModelKind::from_code(model).is_none() {
+        return Err(format!("the saved model parameter {model} is not a model"));
+    }
+    if state == MachineState::Fatal
+        || (running.is_some()
+            != matches!(state, MachineState::StepComplete | MachineState::Terminated))
+    {
+        return Err(format!(
+            "the saved machine state {state} does not fit the saved valve"
+        ));
+    }
+    Ok(Slave {
+        state,
+        fs,
+        fd,
+        model,
+        op,
+        time,
+        stop_time: has_stop.then_some(stop),
+        running,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::variables::vr;
+
+    fn stepped() -> Slave {
+        let mut slave = Slave::new();
+        slave.setup_experiment(0.0, Some(5.0)).unwrap();
+        slave.enter_initialization_mode().unwrap();
+        slave.set_integers(&[vr::MODEL], &[4]).unwrap();
+        slave.exit_initialization_mode().unwrap();
+        for (k, op) in [10.0, 40.0, 45.0].into_iter().enumerate() {
+            slave.set_reals(&[vr::OP], &[op]).unwrap();
+            slave.do_step(k as f64 * 0.01, 0.01).unwrap();
+        }
+        slave
+    }
+
+    #[test]
+    fn round_trips_every_state() {
+        let slave = stepped();
+        assert_eq!(from_bytes(&to_bytes(&slave)), Ok(slave));
+        let fresh = Slave::new();
+        assert_eq!(from_bytes(&to_bytes(&fresh)), Ok(fresh));
+    }
+
+    #[test]
+    fn rejects_truncated_corrupt_and_foreign_bytes() {
+        let bytes = to_bytes(&stepped());
+        for len in 0..bytes.len() {
+            assert!(from_bytes(&bytes[..len]).is_err(), "truncated to {len}");
+        }
+        for i in 0..bytes.len() {
+            let mut flipped = bytes.clone();
+            flipped[i] ^= 0x40;
+            assert!(from_bytes(&flipped).is_err(), "byte {i} flipped");
+        }
+        assert!(from_bytes(b"not a state at all, just some text").is_err());
+    }
+}

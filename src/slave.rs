@@ -1,0 +1,479 @@
+//! The co-simulation slave in safe Rust: parameters, the call sequence, and one valve sample
+//! per communication step. The FMI C layer only translates pointers to and from it.
+
+use std::fmt;
+
+use crate::model::{Friction, ModelKind, Output, Valve};
+use crate::state_machine::{Call, MachineState};
+use crate::variables::{
+    self, Causality, DEFAULT_FD, DEFAULT_FS, DEFAULT_MODEL, DEFAULT_OP, VarType, Variability,
+    Variable, vr,
+};
+
+/// A rejected call: the message says which call, which variable and why. Nothing was changed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FmiError(pub String);
+
+impl fmt::Display for FmiError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+pub type FmiResult<T> = Result<T, FmiError>;
+
+fn error<T>(message: impl Into<String>) -> FmiResult<T> {
+    Err(FmiError(message.into()))
+}
+
+/// The valve once initialised: validated friction and the chosen model's state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Running {
+    pub friction: Friction,
+    pub valve: Valve,
+}
+
+/// What a step did, for event logging.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport {
+    pub time: f64,
+    pub before: Output,
+    pub after: Output,
+}
+
+/// Everything an FMU state holds; `Slave` is exactly this plus nothing, so a snapshot is a clone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Slave {
+    pub(crate) state: MachineState,
+    pub(crate) fs: f64,
+    pub(crate) fd: f64,
+    pub(crate) model: i32,
+    pub(crate) op: f64,
+    pub(crate) time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) running: Option<Running>,
+}
+
+impl Default for Slave {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Relative tolerance for matching the master's communication point to the FMU's time.
+const TIME_TOLERANCE: f64 = 1e-9;
+
+fn time_tolerance(t: f64) -> f64 {
+    TIME_TOLERANCE * t.abs().max(1.0)
+}
+
+impl Slave {
+    pub fn new() -> Self {
+        Self {
+            state: MachineState::Instantiated,
+            fs: DEFAULT_FS,
+            fd: DEFAULT_FD,
+            model: DEFAULT_MODEL,
+            op: DEFAULT_OP,
+            time: 0.0,
+            stop_time: None,
+            running: None,
+        }
+    }
+
+    pub fn state(&self) -> MachineState {
+        self.state
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn running(&self) -> Option<&Running> {
+        self.running.as_ref()
+    }
+
+    /// Fails with a message naming the call and the state when the call is out of sequence.
+    pub fn require(&self, call: Call) -> FmiResult<()> {
+        if call.allowed_in(self.state) {
+            Ok(())
+        } else {
+            error(format!(
+                "{} is not allowed in state {} (illegal call sequence)",
+                call.name(),
+                self.state
+            ))
+        }
+    }
+
+    /// Marks the instance as unusable after an internal failure.
+    pub fn set_fatal(&mut self) {
+        self.state = MachineState::Fatal;
+    }
+
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> FmiResult<()> {
+        self.require(Call::SetupExperiment)?;
+        if !start_time.is_finite() {
+            return error(format!(
+                "fmi2SetupExperiment: startTime = {start_time} is not finite"
+            ));
+        }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return error(format!(
+                "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start_time}"
+            ));
+        }
+        self.time = start_time;
+        self.stop_time = stop_time;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> FmiResult<()> {
+        self.require(Call::EnterInitializationMode)?;
+        self.state = MachineState::InitializationMode;
+        Ok(())
+    }
+
+    /// Checks every parameter and puts the valve at rest at the initial OP.
+    pub fn exit_initialization_mode(&mut self) -> FmiResult<()> {
+        self.require(Call::ExitInitializationMode)?;
+        let friction = Friction::new(self.fs, self.fd)
+            .map_err(|e| FmiError(format!("fmi2ExitInitializationMode: invalid fs/fd: {e}")))?;
+        let Some(kind) = ModelKind::from_code(self.model) else {
+            return error(format!(
+                "fmi2ExitInitializationMode: model = {} is not a model (1..5)",
+                self.model
+            ));
+        };
+        if !self.op.is_finite() {
+            return error(format!(
+                "fmi2ExitInitializationMode: OP = {} is not finite; the valve cannot rest there",
+                self.op
+            ));
+        }
+        self.running = Some(Running {
+            friction,
+            valve: Valve::at_rest(kind, self.op),
+        });
+        self.state = MachineState::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> FmiResult<()> {
+        self.require(Call::Terminate)?;
+        self.state = MachineState::Terminated;
+        Ok(())
+    }
+
+    /// Back to the state right after instantiation, with the default parameters.
+    pub fn reset(&mut self) -> FmiResult<()> {
+        self.require(Call::Reset)?;
+        *self = Self::new();
+        Ok(())
+    }
+
+    /// Finds a variable and checks that it may be set now.
+    fn settable(&self, call: Call, vr: u32, var_type: VarType) -> FmiResult<&'static Variable> {
+        let Some(var) = variables::find(vr, var_type) else {
+            return error(format!(
+                "{}: unknown value reference {vr} for type {var_type:?}",
+                call.name()
+            ));
+        };
+        match (var.causality, var.variability) {
+            (Causality::Output, _) => error(format!(
+                "{}: {} is an output and cannot be set",
+                call.name(),
+                var.name
+            )),
+            (Causality::Parameter, Variability::Fixed)
+                if self.state == MachineState::StepComplete =>
+            {
+                error(format!(
+                    "{}: {} is a fixed parameter and cannot be set after initialisation (state {})",
+                    call.name(),
+                    var.name,
+                    self.state
+                ))
+            }
+            _ => Ok(var),
+        }
+    }
+
+    fn lengths_match(call: Call, vrs: usize, values: usize) -> FmiResult<()> {
+        if vrs == values {
+            Ok(())
+        } else {
+            error(format!(
+                "{}: {vrs} value references but {values} values",
+                call.name()
+            ))
+        }
+    }
+
+    /// Sets Reals; all or nothing: a bad entry leaves every variable as it was.
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult<()> {
+        let call = Call::SetReal;
+        self.require(call)?;
+        Self::lengths_match(call, vrs.len(), values.len())?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let var = self.settable(call, vr, VarType::Real)?;
+            let valid = match vr {
+                vr::FS => value.is_finite() && value >= 0.0,
+                vr::FD => value.is_finite(),
+                // A NaN OP is refused by the step that would sample it (SPEC section 4).
+                _ => true,
+            };
+            if !valid {
+                return error(format!(
+                    "fmi2SetReal: {} = {value} is invalid: it must be a finite number{}",
+                    var.name,
+                    if vr == vr::FS { " >= 0" } else { "" }
+                ));
+            }
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            match vr {
+                vr::OP => self.op = value,
+                vr::FS => self.fs = value,
+                vr::FD => self.fd = value,
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult<()> {
+        let call = Call::SetInteger;
+        self.require(call)?;
+        Self::lengths_match(call, vrs.len(), values.len())?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.settable(call, vr, VarType::Integer)?;
+            if vr == vr::MODEL && ModelKind::from_code(value).is_none() {
+                return error(format!(
+                    "fmi2SetInteger: model = {value} is not a model: 1 revised, 2 twoLayer, \
+                     3 he, 4 kano, 5 choudhury"
+                ));
+            }
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            if vr == vr::MODEL {
+                self.model = value;
+            }
+        }
+        Ok(())
+    }
+
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &[bool]) -> FmiResult<()> {
+        let call = Call::SetBoolean;
+        self.require(call)?;
+        Self::lengths_match(call, vrs.len(), values.len())?;
+        // No Boolean is settable: this names the variable or reports the unknown reference.
+        match vrs.first() {
+            Some(&vr) => {
+                let var = self.settable(call, vr, VarType::Boolean)?;
+                error(format!("fmi2SetBoolean: {} cannot be set", var.name))
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// The outputs now: at rest during initialisation, else the last sample's result.
+    fn output(&self) -> Output {
+        match &self.running {
+            Some(running) => running.valve.output(),
+            None => Output {
+                mv: self.op.clamp(0.0, 100.0),
+                stuck: true,
+            },
+        }
+    }
+
+    fn known(call: Call, vr: u32, var_type: VarType) -> FmiResult<()> {
+        match variables::find(vr, var_type) {
+            Some(_) => Ok(()),
+            None => error(format!(
+                "{}: unknown value reference {vr} for type {var_type:?}",
+                call.name()
+            )),
+        }
+    }
+
+    pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> FmiResult<()> {
+        let call = Call::GetReal;
+        self.require(call)?;
+        Self::lengths_match(call, vrs.len(), values.len())?;
+        for &vr in vrs {
+            Self::known(call, vr, VarType::Real)?;
+        }
+        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
+            *value = match vr {
+                vr::OP => self.op,
+                vr::MV => self.output().mv,
+                vr::FS => self.fs,
+                vr::FD => self.fd,
+                _ => f64::NAN,
+            };
+        }
+        Ok(())
+    }
+
+    pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> FmiResult<()> {
+        let call = Call::GetInteger;
+        self.require(call)?;
+        Self::lengths_match(call, vrs.len(), values.len())?;
+        for &vr in vrs {
+            Self::known(call, vr, VarType::Integer)?;
+        }
+        values.fill(self.model);
+        Ok(())
+    }
+
+    pub fn get_booleans(&self, vrs: &[u32], values: &mut [bool]) -> FmiResult<()> {
+        let call = Call::GetBoolean;
+        self.require(call)?;
+        Self::lengths_match(call, vrs.len(), values.len())?;
+        for &vr in vrs {
+            Self::known(call, vr, VarType::Boolean)?;
+        }
+        values.fill(self.output().stuck);
+        Ok(())
+    }
+
+    /// Samples the OP that was set for `t`; from then on MV and stuck report that sample.
+    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<StepReport> {
+        self.require(Call::DoStep)?;
+        if !(h.is_finite() && h > 0.0) {
+            return error(format!(
+                "fmi2DoStep: communicationStepSize = {h} must be a finite number > 0"
+            ));
+        }
+        if !t.is_finite() || (t - self.time).abs() > time_tolerance(self.time) {
+            return error(format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU's time {}",
+                self.time
+            ));
+        }
+        if let Some(stop) = self.stop_time
+            && t + h > stop + time_tolerance(stop)
+        {
+            return error(format!(
+                "fmi2DoStep: the step to {} passes the stop time {stop} set in fmi2SetupExperiment",
+                t + h
+            ));
+        }
+        if !self.op.is_finite() {
+            return error(format!(
+                "fmi2DoStep: OP = {} at t = {t} is not finite; the valve state is unchanged",
+                self.op
+            ));
+        }
+        let Some(running) = self.running.as_mut() else {
+            return error("fmi2DoStep: the valve was not initialised");
+        };
+        let before = running.valve.output();
+        let after = running.valve.sample(&running.friction, self.op);
+        self.time = t + h;
+        Ok(StepReport {
+            time: t,
+            before,
+            after,
+        })
+    }
+
+    /// Copies everything an FMU state must hold.
+    pub fn snapshot(&self) -> Slave {
+        self.clone()
+    }
+
+    /// Puts a snapshot back; the machine state comes with it.
+    pub fn restore(&mut self, snapshot: &Slave) {
+        *self = snapshot.clone();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn initialised(op: f64) -> Slave {
+        let mut slave = Slave::new();
+        slave.setup_experiment(0.0, None).unwrap();
+        slave.enter_initialization_mode().unwrap();
+        slave.set_reals(&[vr::OP], &[op]).unwrap();
+        slave.exit_initialization_mode().unwrap();
+        slave
+    }
+
+    fn mv(slave: &Slave) -> f64 {
+        let mut out = [0.0];
+        slave.get_reals(&[vr::MV], &mut out).unwrap();
+        out[0]
+    }
+
+    #[test]
+    fn rests_at_initial_op_and_samples_op_of_t() {
+        let mut slave = initialised(120.0);
+        assert_eq!(mv(&slave), 100.0);
+        slave.set_reals(&[vr::OP], &[50.0]).unwrap();
+        slave.do_step(0.0, 0.01).unwrap();
+        // 100 -> 50 is a pent-up 50 > fs = 32.22: slips to 50 + fd.
+        assert!((mv(&slave) - (50.0 + DEFAULT_FD)).abs() < 1e-12);
+        assert!((slave.time() - 0.01).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_calls_are_refused_and_change_nothing() {
+        let mut slave = initialised(10.0);
+        let before = slave.clone();
+        assert!(
+            slave.set_reals(&[vr::FS], &[1.0]).is_err(),
+            "fixed after init"
+        );
+        assert!(slave.set_reals(&[vr::MV], &[1.0]).is_err(), "output");
+        assert!(slave.set_reals(&[99], &[1.0]).is_err(), "unknown");
+        assert!(
+            slave.set_reals(&[vr::OP, vr::FS], &[5.0, 1.0]).is_err(),
+            "all or nothing"
+        );
+        assert!(slave.do_step(0.0, 0.0).is_err());
+        assert!(slave.do_step(0.0, f64::NAN).is_err());
+        assert!(slave.do_step(1.0, 0.01).is_err(), "wrong time");
+        assert!(slave.exit_initialization_mode().is_err(), "out of sequence");
+        assert_eq!(slave, before);
+        slave.set_reals(&[vr::OP], &[f64::NAN]).unwrap();
+        // NaN != NaN, so compare the printed state.
+        let with_nan = format!("{slave:?}");
+        let message = slave.do_step(0.0, 0.01).unwrap_err().0;
+        assert!(message.contains("OP = NaN"), "{message}");
+        assert_eq!(format!("{slave:?}"), with_nan);
+    }
+
+    #[test]
+    fn parameters_are_checked() {
+        let mut slave = Slave::new();
+        assert!(slave.set_reals(&[vr::FS], &[-1.0]).is_err());
+        assert!(slave.set_reals(&[vr::FD], &[f64::INFINITY]).is_err());
+        assert!(slave.set_integers(&[vr::MODEL], &[6]).is_err());
+        slave.set_reals(&[vr::FS, vr::FD], &[1.0, 2.0]).unwrap();
+        slave.enter_initialization_mode().unwrap();
+        let message = slave.exit_initialization_mode().unwrap_err().0;
+        assert!(message.contains("exceeds fs"), "{message}");
+        assert_eq!(slave.state(), MachineState::InitializationMode);
+        slave.set_reals(&[vr::FD], &[0.5]).unwrap();
+        slave.exit_initialization_mode().unwrap();
+    }
+
+    #[test]
+    fn stop_time_is_enforced() {
+        let mut slave = Slave::new();
+        slave.setup_experiment(0.0, Some(0.02)).unwrap();
+        slave.enter_initialization_mode().unwrap();
+        slave.exit_initialization_mode().unwrap();
+        slave.do_step(0.0, 0.01).unwrap();
+        slave.do_step(0.01, 0.01).unwrap();
+        assert!(slave.do_step(0.02, 0.01).is_err());
+    }
+}

@@ -1,0 +1,273 @@
+//! The table of the FMU's variables: the single source of truth for value references, names,
+//! types and start values. `modelDescription.xml` is written from it, the slave reads its
+//! defaults from it, and a test checks the generated XML against it.
+
+pub const MODEL_NAME: &str = "StictionValve";
+pub const MODEL_IDENTIFIER: &str = "StictionValve";
+pub const FMI_VERSION: &str = "2.0";
+
+/// Value references, one number space for all types.
+pub mod vr {
+    pub const OP: u32 = 1;
+    pub const MV: u32 = 2;
+    pub const STUCK: u32 = 3;
+    pub const FS: u32 = 4;
+    pub const FD: u32 = 5;
+    pub const MODEL: u32 = 6;
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Input,
+    Output,
+    Parameter,
+}
+
+impl Causality {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Input => "input",
+            Self::Output => "output",
+            Self::Parameter => "parameter",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Continuous,
+    Discrete,
+    Fixed,
+}
+
+impl Variability {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Continuous => "continuous",
+            Self::Discrete => "discrete",
+            Self::Fixed => "fixed",
+        }
+    }
+}
+
+/// A start value, typed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    Real(f64),
+    Integer(i32),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub var_type: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub description: &'static str,
+    pub unit: Option<&'static str>,
+    pub start: Option<Start>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// For outputs: what the value depends on during initialisation (none while stepping).
+    pub initial_depends_on: &'static [u32],
+}
+
+impl Variable {
+    pub fn is_output(&self) -> bool {
+        self.causality == Causality::Output
+    }
+}
+
+pub const PERCENT: &str = "%";
+
+pub const DEFAULT_FS: f64 = 32.22;
+pub const DEFAULT_FD: f64 = 26.72;
+pub const DEFAULT_MODEL: i32 = 1;
+pub const DEFAULT_OP: f64 = 0.0;
+
+/// In `<ModelVariables>` order; `index` in `<ModelStructure>` is the 1-based position here.
+pub const VARIABLES: &[Variable] = &[
+    Variable {
+        name: "OP",
+        vr: vr::OP,
+        var_type: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        description: "Controller output: the commanded stem position",
+        unit: Some(PERCENT),
+        start: Some(Start::Real(DEFAULT_OP)),
+        min: None,
+        max: None,
+        initial_depends_on: &[],
+    },
+    Variable {
+        name: "MV",
+        vr: vr::MV,
+        var_type: VarType::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        description: "Actual stem position",
+        unit: Some(PERCENT),
+        start: None,
+        min: None,
+        max: None,
+        // At rest after initialisation MV = clamp(OP); while stepping MV has no feedthrough.
+        initial_depends_on: &[vr::OP],
+    },
+    Variable {
+        name: "stuck",
+        vr: vr::STUCK,
+        var_type: VarType::Boolean,
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        description: "True while the valve is sticking",
+        unit: None,
+        start: None,
+        min: None,
+        max: None,
+        initial_depends_on: &[],
+    },
+    Variable {
+        name: "fs",
+        vr: vr::FS,
+        var_type: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        description: "Static friction band: deadband + stickband S, plus slip jump J, over 2",
+        unit: Some(PERCENT),
+        start: Some(Start::Real(DEFAULT_FS)),
+        min: Some(0.0),
+        max: None,
+        initial_depends_on: &[],
+    },
+    Variable {
+        name: "fd",
+        vr: vr::FD,
+        var_type: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        description: "Dynamic friction band: (S - J)/2; |fd| <= fs, fd < 0 when J > S",
+        unit: Some(PERCENT),
+        start: Some(Start::Real(DEFAULT_FD)),
+        min: None,
+        max: None,
+        initial_depends_on: &[],
+    },
+    Variable {
+        name: "model",
+        vr: vr::MODEL,
+        var_type: VarType::Integer,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        description: "Stiction model: 1 revised (Li 2015), 2 twoLayer (Chen 2008), 3 he (He 2007), 4 kano (Kano 2004), 5 choudhury (Choudhury 2008)",
+        unit: None,
+        start: Some(Start::Integer(DEFAULT_MODEL)),
+        min: Some(1.0),
+        max: Some(5.0),
+        initial_depends_on: &[],
+    },
+];
+
+/// The variable with this value reference and type, if any.
+pub fn find(vr: u32, var_type: VarType) -> Option<&'static Variable> {
+    VARIABLES
+        .iter()
+        .find(|v| v.vr == vr && v.var_type == var_type)
+}
+
+/// The 1-based `<ModelVariables>` index of a value reference.
+pub fn index_of(vr: u32) -> Option<usize> {
+    VARIABLES.iter().position(|v| v.vr == vr).map(|i| i + 1)
+}
+
+/// Log categories the FMU declares; `fmi2SetDebugLogging` switches them.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Valve events: break-away, sticking, initialisation",
+    ),
+    ("logStatusWarning", "Calls that return fmi2Warning"),
+    ("logStatusError", "Calls that return fmi2Error"),
+    ("logStatusFatal", "Calls that return fmi2Fatal"),
+];
+
+/// The GUID: a digest of everything a master depends on (identity, variables, categories), so
+/// it changes exactly when the interface does.
+pub fn guid() -> String {
+    let mut text = format!("{FMI_VERSION}|{MODEL_NAME}|{MODEL_IDENTIFIER}");
+    for v in VARIABLES {
+        text.push_str(&format!(
+            "|{}:{}:{:?}:{}:{}:{:?}:{:?}:{:?}:{:?}",
+            v.name,
+            v.vr,
+            v.var_type,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            v.unit,
+            v.start,
+            v.min,
+            v.max
+        ));
+    }
+    for (name, _) in LOG_CATEGORIES {
+        text.push('|');
+        text.push_str(name);
+    }
+    let digest = fnv1a_128(text.as_bytes());
+    let hex = format!("{digest:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
+}
+
+/// FNV-1a, 128-bit: a stable, dependency-free digest (not for security).
+pub fn fnv1a_128(bytes: &[u8]) -> u128 {
+    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+    const PRIME: u128 = 0x0000000001000000000000000000013B;
+    bytes.iter().fold(OFFSET, |hash, &b| {
+        (hash ^ u128::from(b)).wrapping_mul(PRIME)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_references_are_unique() {
+        for (i, a) in VARIABLES.iter().enumerate() {
+            for b in &VARIABLES[i + 1..] {
+                assert_ne!(a.vr, b.vr, "{} and {}", a.name, b.name);
+                assert_ne!(a.name, b.name);
+            }
+        }
+    }
+
+    #[test]
+    fn guid_is_stable_and_shaped() {
+        let g = guid();
+        assert_eq!(g, guid());
+        assert_eq!(g.len(), 38);
+        assert!(g.starts_with('{') && g.ends_with('}'));
+    }
+
+    #[test]
+    fn lookups() {
+        assert_eq!(find(vr::MV, VarType::Real).map(|v| v.name), Some("MV"));
+        assert!(find(vr::MV, VarType::Integer).is_none());
+        assert_eq!(index_of(vr::OP), Some(1));
+    }
+}

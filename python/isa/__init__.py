@@ -1,0 +1,1 @@
+"""The ISA test suite, independent reference models and an fmpy driver for the StictionValve FMU."""

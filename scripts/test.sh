@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Every test, from a fresh machine: formatting, lints, Rust tests, the packaged FMU in fmpy.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets -- -D warnings
+cargo test --workspace
+cargo run --release -p packaging
+.venv/bin/python -m pytest -q tests/python

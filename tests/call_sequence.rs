@@ -1,0 +1,167 @@
+//! A bounded random call-sequence fuzzer through the C API: thousands of calls in random order
+//! with random arguments. Whatever the order, no call may crash, panic (fmi2Fatal) or return
+//! anything but OK, Error or Discard, and MV stays a finite number within its range.
+
+mod common;
+
+use std::ptr;
+
+use common::*;
+use fmi_sys::fmi2::fmi2FMUstate;
+
+/// xorshift64*: deterministic, so a failure replays from its seed.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+    fn real(&mut self) -> f64 {
+        const SPECIAL: [f64; 8] = [
+            0.0,
+            -1.0,
+            100.0,
+            1e300,
+            -1e-300,
+            f64::NAN,
+            f64::INFINITY,
+            50.0,
+        ];
+        if self.below(4) == 0 {
+            SPECIAL[self.below(8) as usize]
+        } else {
+            (self.below(30_000) as f64) / 100.0 - 100.0
+        }
+    }
+}
+
+fn fuzz(seed: u64, calls: usize) {
+    let fmu = load();
+    let mut rng = Rng(seed | 1);
+    let valve = Instance::new(&fmu, &format!("fuzz-{seed}"));
+    let mut states: Vec<fmi2FMUstate> = Vec::new();
+    let mut time = 0.0;
+    for _ in 0..calls {
+        let vr = [1, 2, 3, 4, 5, 6, 0, 99][rng.below(8) as usize];
+        let status = match rng.below(16) {
+            // SAFETY: every call gets a live instance and valid or NULL-with-zero arrays.
+            0 => unsafe { fmu.fmi2SetupExperiment(valve.c, 0, 0.0, time, 0, 0.0) },
+            1 => unsafe { fmu.fmi2EnterInitializationMode(valve.c) },
+            2 => unsafe { fmu.fmi2ExitInitializationMode(valve.c) },
+            3 | 4 => valve.set_reals(&[vr], &[rng.real()]),
+            5 => valve.set_integers(&[vr], &[rng.below(8) as i32 - 1]),
+            6 | 7 => {
+                // Mostly the right time, sometimes not.
+                let h = if rng.below(8) == 0 { rng.real() } else { 0.01 };
+                let t = if rng.below(8) == 0 { rng.real() } else { time };
+                let status = valve.step(t, h);
+                if status == OK {
+                    time = t + h;
+                }
+                status
+            }
+            8 => valve.get_real(vr).map_or_else(|s| s, |_| OK),
+            9 => valve.get_bool(vr).map_or_else(|s| s, |_| OK),
+            10 => unsafe { fmu.fmi2Terminate(valve.c) },
+            11 => {
+                time = 0.0;
+                unsafe { fmu.fmi2Reset(valve.c) }
+            }
+            12 => {
+                let mut s: fmi2FMUstate = ptr::null_mut();
+                let status = unsafe { fmu.fmi2GetFMUstate(valve.c, &mut s) };
+                if status == OK {
+                    states.push(s);
+                }
+                status
+            }
+            13 if !states.is_empty() => {
+                let s = states[rng.below(states.len() as u64) as usize];
+                let status = unsafe { fmu.fmi2SetFMUstate(valve.c, s) };
+                if status == OK {
+                    let mut t = f64::NAN;
+                    unsafe {
+                        fmu.fmi2GetRealStatus(
+                            valve.c,
+                            fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime,
+                            &mut t,
+                        )
+                    };
+                    // The restored time is what the master must continue from.
+                    if t.is_finite() {
+                        time = t;
+                    }
+                }
+                status
+            }
+            14 => {
+                let mut bytes: Vec<std::ffi::c_char> = (0..rng.below(120))
+                    .map(|_| rng.next() as std::ffi::c_char)
+                    .collect();
+                let mut s: fmi2FMUstate = ptr::null_mut();
+                let status = unsafe {
+                    fmu.fmi2DeSerializeFMUstate(valve.c, bytes.as_mut_ptr(), bytes.len(), &mut s)
+                };
+                assert!(s.is_null() || status == OK);
+                status
+            }
+            _ => {
+                let on = rng.below(2) as i32;
+                unsafe { fmu.fmi2SetDebugLogging(valve.c, on, 0, ptr::null()) }
+            }
+        };
+        assert!(
+            [OK, ERROR, DISCARD].contains(&status),
+            "seed {seed}: status {status} (FATAL is {FATAL})"
+        );
+        // During initialisation MV is clamp(OP), so only a non-finite OP may show through.
+        if let Ok(mv) = valve.get_real(MV) {
+            let op = valve.get_real(OP).unwrap_or(f64::NAN);
+            assert!(mv.is_finite() || !op.is_finite(), "seed {seed}: MV {mv}, OP {op}");
+        }
+    }
+    for mut s in states {
+        // SAFETY: states from this instance.
+        unsafe { fmu.fmi2FreeFMUstate(valve.c, &mut s) };
+    }
+}
+
+#[test]
+fn random_call_sequences_never_crash() {
+    for seed in 1..=40 {
+        fuzz(seed * 7919, 2_000);
+    }
+}
+
+#[test]
+fn many_instances_stepped_from_many_threads() {
+    let fmu = load();
+    std::thread::scope(|scope| {
+        for thread in 0..8 {
+            let fmu = &fmu;
+            scope.spawn(move || {
+                for k in 0..50 {
+                    let valve = Instance::running(
+                        fmu,
+                        &format!("thread-{thread}-{k}"),
+                        4.0,
+                        3.0,
+                        1 + (k % 5),
+                        50.0,
+                    );
+                    for n in 0..200 {
+                        let op = 50.0 + 20.0 * ((n as f64) / 20.0).sin();
+                        assert_eq!(valve.sample(n as f64 * 0.01, 0.01, op), OK);
+                    }
+                    assert!(valve.mv().is_finite());
+                }
+            });
+        }
+    });
+}

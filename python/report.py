@@ -1,0 +1,240 @@
+"""Simulates the ISA suite with fmpy on the packaged FMU and writes target/report/:
+CSV traces, time plots and OP-MV phase plots (PNG), and the pass table (index.html, report.md).
+
+A case passes when MV stays within 0.5 % of travel of the physically expected trace
+(SPEC section 3, isa.reference.physical) at every sample.
+"""
+
+import csv
+import html
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from isa import reference, suite  # noqa: E402
+from isa.simulate import ROOT, run, sampled_inputs  # noqa: E402
+
+OUT = ROOT / "target" / "report"
+PASS_TOLERANCE = 0.5  # % of travel
+COLOURS = {"vendor": "tab:green", "nominal": "tab:blue", "rough": "tab:red", "fig5": "tab:purple"}
+MODEL_TITLES = {
+    1: "revised (Li 2015)",
+    2: "twoLayer (Chen 2008)",
+    3: "he (He 2007)",
+    4: "kano (Kano 2004)",
+    5: "choudhury (Choudhury 2008)",
+}
+TEST_TITLES = {
+    "dynamic": "dynamic: 0 -> 100 -> 0 % ramps",
+    "rampPause": "rampPause: 20 % ramps with 1 s pauses",
+    "baseline": "baseline: 2 % steps from 50 %",
+    "smallStep": "smallStep: 0.1 % steps from 50 %",
+    "responseTime": "responseTime: growing steps from 50 %",
+    "reversal": "Li 2015 Fig. 5 reversal (fs = 30, fd = 15)",
+}
+
+
+def simulate_all():
+    """{(test, model, valve name): (t, op, mv, physical)} for the 15 cases and the reversal."""
+    traces = {}
+    signals = dict(suite.TESTS)
+    signals["reversal"] = suite.reversal
+    for test, make in signals.items():
+        t, op = make()
+        valves = [suite.REVERSAL_VALVE] if test == "reversal" else suite.VALVES
+        for valve in valves:
+            physical = np.array(reference.physical(sampled_inputs(op), valve.fs, valve.fd))
+            for model in suite.MODELS:
+                result = run(t, op, valve.fs, valve.fd, model=model)
+                traces[(test, model, valve.name)] = (result["time"], op, result["MV"], physical)
+    return traces
+
+
+def write_csv(traces):
+    folder = OUT / "traces"
+    folder.mkdir(parents=True, exist_ok=True)
+    for (test, model, valve), (t, op, mv, physical) in traces.items():
+        path = folder / f"{test}_{suite.MODELS[model]}_{valve}.csv"
+        with path.open("w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(["time_s", "OP_percent", "MV_percent", "MV_expected_percent"])
+            for row in zip(t, op, mv, physical):
+                writer.writerow([f"{v:.10g}" for v in row])
+
+
+def pass_table(traces):
+    """{model: {(test, valve): worst deviation}} over the 15 ISA cases and the Fig. 5 reversal."""
+    table = {}
+    for model in suite.MODELS:
+        table[model] = {}
+        for test, valve in suite.cases() + [("reversal", suite.REVERSAL_VALVE)]:
+            _, _, mv, physical = traces[(test, model, valve.name)]
+            table[model][(test, valve.name)] = float(np.max(np.abs(mv - physical)))
+    return table
+
+
+def reversal_mark(cases):
+    return "✓" if cases[("reversal", suite.REVERSAL_VALVE.name)] <= PASS_TOLERANCE else "✗"
+
+
+def valves_of(test):
+    return [suite.REVERSAL_VALVE] if test == "reversal" else list(suite.VALVES)
+
+
+def time_figure(traces, test):
+    fig, axes = plt.subplots(len(suite.MODELS), 1, figsize=(10, 13), sharex=True)
+    for ax, model in zip(axes, suite.MODELS):
+        t, op, _, _ = traces[(test, model, valves_of(test)[0].name)]
+        ax.plot(t, op, color="black", lw=1.2, label="OP (controller output)")
+        for valve in valves_of(test):
+            _, _, mv, _ = traces[(test, model, valve.name)]
+            ax.step(t, mv, where="post", color=COLOURS[valve.name], lw=1.2,
+                    label=f"MV, {valve.name} valve (fs {valve.fs}, fd {valve.fd})")
+        ax.set_title(MODEL_TITLES[model], fontsize=10, loc="left")
+        ax.set_ylabel("%  of travel")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="best")
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle(f"{TEST_TITLES[test]}: OP and MV against time")
+    fig.tight_layout()
+    path = OUT / f"time_{test}.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path.name
+
+
+def phase_figure(traces, test):
+    models = list(suite.MODELS)
+    fig, axes = plt.subplots(1, len(models), figsize=(17, 4), sharex=True, sharey=True)
+    for ax, model in zip(axes, models):
+        for valve in valves_of(test):
+            t, op, mv, _ = traces[(test, model, valve.name)]
+            # MV at row k+1 answers OP at row k: pair each sample with the OP it took.
+            ax.plot(np.clip(op[:-1], 0, 150), mv[1:], color=COLOURS[valve.name], lw=1.0,
+                    label=f"{valve.name}")
+        ax.plot([0, 100], [0, 100], color="grey", lw=0.6, ls="--", label="ideal valve")
+        ax.set_title(MODEL_TITLES[model], fontsize=9)
+        ax.set_xlabel("OP (%)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("MV (%)")
+    axes[0].legend(fontsize=8, loc="upper left")
+    fig.suptitle(f"{TEST_TITLES[test]}: OP-MV phase plot (the stiction signature)")
+    fig.tight_layout()
+    path = OUT / f"phase_{test}.png"
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path.name
+
+
+def markdown_table(table):
+    tests = list(suite.TESTS)
+    head = "| model | " + " | ".join(f"{t} {v.name}" for t in tests for v in suite.VALVES) + " | passed |"
+    rule = "|---|" + "---|" * (len(tests) * len(suite.VALVES)) + "---|"
+    rows = [head, rule]
+    for model, cases in table.items():
+        cells = ["pass" if cases[(t, v.name)] <= PASS_TOLERANCE else f"FAIL ({cases[(t, v.name)]:.1f})"
+                 for t in tests for v in suite.VALVES]
+        passed = sum(c == "pass" for c in cells)
+        rows.append(f"| {suite.MODELS[model]} | " + " | ".join(cells) + f" | {passed}/15 |")
+    return "\n".join(rows)
+
+
+def compact_markdown_table(table):
+    """Models as rows, tests as columns, the three valves as v/n/r marks in each cell."""
+    rows = ["| model | " + " | ".join(suite.TESTS) + " | ISA passed | Fig. 5 reversal |",
+            "|---|" + "---|" * len(suite.TESTS) + "---|---|"]
+    for model, cases in table.items():
+        cells, passed = [], 0
+        for test in suite.TESTS:
+            marks = []
+            for valve in suite.VALVES:
+                ok = cases[(test, valve.name)] <= PASS_TOLERANCE
+                passed += ok
+                marks.append(f"{valve.name[0]} {'✓' if ok else '✗'}")
+            cells.append(" ".join(marks))
+        rows.append(f"| {suite.MODELS[model]} | " + " | ".join(cells)
+                    + f" | {passed}/15 | {reversal_mark(cases)} |")
+    return "\n".join(rows)
+
+
+def html_table(table):
+    tests = list(suite.TESTS)
+    out = ["<table><tr><th rowspan=2>model</th>"]
+    out += [f"<th colspan=3>{html.escape(t)}</th>" for t in tests]
+    out.append("<th rowspan=2>ISA passed</th><th rowspan=2>Fig. 5 reversal</th></tr><tr>")
+    out += [f"<th>{v.name}</th>" for _ in tests for v in suite.VALVES]
+    out.append("</tr>")
+    for model, cases in table.items():
+        out.append(f"<tr><td>{html.escape(MODEL_TITLES[model])}</td>")
+        passed = 0
+        for t in tests:
+            for v in suite.VALVES:
+                dev = cases[(t, v.name)]
+                ok = dev <= PASS_TOLERANCE
+                passed += ok
+                label = "pass" if ok else f"fail<br><small>{dev:.1f} %</small>"
+                out.append(f"<td class={'pass' if ok else 'fail'} title='max |MV - expected| = {dev:.3g} %'>{label}</td>")
+        rev = cases[("reversal", suite.REVERSAL_VALVE.name)]
+        rev_ok = rev <= PASS_TOLERANCE
+        out.append(f"<td><b>{passed}/15</b></td><td class={'pass' if rev_ok else 'fail'}>"
+                   f"{'holds' if rev_ok else f'slips ({rev:.1f} %)'}</td></tr>")
+    out.append("</table>")
+    return "".join(out)
+
+
+INTRO = """StictionValve simulated with fmpy on the packaged FMU (`target/fmu/StictionValve.fmu`),
+communication step 0.01 s, OP given on that grid. A case passes when MV stays within
+0.5 % of travel of the physically expected trace of SPEC section 3 at every sample: the valve
+stays put until the pent-up command exceeds fs, jumps by J = fs - fd, follows OP fd behind,
+stops when OP stops, needs J more to go on the same way and S = fs + fd to reverse.
+Valves: vendor fs = fd = 0.835; nominal fs = 32.22, fd = 26.72; rough fs = 50.42, fd = 41.82.
+The Fig. 5 reversal (Li 2015: fs = 30, fd = 15, OP ramps to 40 and drops to 0 at once) is
+scored the same way: a physical valve holds where it stopped."""
+
+
+def write_pages(table, time_pngs, phase_pngs):
+    md = ["# StictionValve ISA report", "", INTRO, "", "## ISA pass table", "",
+          compact_markdown_table(table), "",
+          "v, n, r: vendor, nominal and rough valve. Worst deviation of each failing case:", "",
+          markdown_table(table), "", "## Traces against time", ""]
+    md += [f"![{name}]({name})" for name in time_pngs]
+    md += ["", "## OP-MV phase plots", ""]
+    md += [f"![{name}]({name})" for name in phase_pngs]
+    md += ["", "CSV traces (time, OP, MV, expected MV) for every case and model: `traces/`.", ""]
+    (OUT / "report.md").write_text("\n".join(md))
+
+    style = """body{font-family:sans-serif;max-width:1400px;margin:auto;padding:1em}
+table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #bbb;padding:3px 6px;text-align:center}
+td.pass{background:#d7f5d7}td.fail{background:#f8d0d0}img{max-width:100%;border:1px solid #ddd;margin:6px 0}"""
+    body = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>StictionValve ISA report</title><style>{style}</style></head><body>",
+            "<h1>StictionValve ISA report</h1>", f"<p>{html.escape(INTRO)}</p>",
+            "<h2>ISA pass table</h2>", html_table(table),
+            "<h2>Traces against time</h2>"]
+    body += [f"<img src='{n}' alt='{n}'>" for n in time_pngs]
+    body.append("<h2>OP-MV phase plots</h2>")
+    body += [f"<img src='{n}' alt='{n}'>" for n in phase_pngs]
+    body.append("<p>CSV traces (time, OP, MV, expected MV) for every case and model: <code>traces/</code>.</p></body></html>")
+    (OUT / "index.html").write_text("\n".join(body))
+
+
+def main():
+    OUT.mkdir(parents=True, exist_ok=True)
+    traces = simulate_all()
+    write_csv(traces)
+    table = pass_table(traces)
+    tests = list(suite.TESTS) + ["reversal"]
+    time_pngs = [time_figure(traces, test) for test in tests]
+    phase_pngs = [phase_figure(traces, test) for test in tests]
+    write_pages(table, time_pngs, phase_pngs)
+    print(compact_markdown_table(table))
+
+
+if __name__ == "__main__":
+    main()

@@ -141,7 +141,7 @@ pub const VARIABLES: &[Variable] = &[
         var_type: VarType::Real,
         causality: Causality::Parameter,
         variability: Variability::Fixed,
-        description: "Static friction band: deadband + stickband S, plus slip jump J, over 2",
+        description: "Static friction band (S + J)/2: S deadband plus stickband, J slip jump",
         unit: Some(PERCENT),
         start: Some(Start::Real(DEFAULT_FS)),
         min: Some(0.0),

@@ -123,7 +123,10 @@ fn fuzz(seed: u64, calls: usize) {
         // During initialisation MV is clamp(OP), so only a non-finite OP may show through.
         if let Ok(mv) = valve.get_real(MV) {
             let op = valve.get_real(OP).unwrap_or(f64::NAN);
-            assert!(mv.is_finite() || !op.is_finite(), "seed {seed}: MV {mv}, OP {op}");
+            assert!(
+                mv.is_finite() || !op.is_finite(),
+                "seed {seed}: MV {mv}, OP {op}"
+            );
         }
     }
     for mut s in states {

@@ -1,5 +1,10 @@
 //! `cargo run --release -p packaging`: builds the FMU library in release mode, writes
-//! `modelDescription.xml` from the variable table, and zips `target/fmu/StictionValve.fmu`.
+//! `modelDescription.xml` from the variable table, and zips `target/fmu/StictionValve.fmu`
+//! with the library, `documentation/index.html` and the `model.png` icon.
+
+mod documentation;
+mod icon;
+mod phase_loop;
 
 use std::error::Error;
 use std::fs;
@@ -8,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use stiction_valve::description::model_description_xml;
-use stiction_valve::variables::MODEL_IDENTIFIER;
+use stiction_valve::variables::{MODEL_IDENTIFIER, guid};
 use zip::write::SimpleFileOptions;
 
 fn workspace_root() -> PathBuf {
@@ -57,6 +62,11 @@ fn main() -> Result<(), Box<dyn Error>> {
         options.unix_permissions(0o755),
     )?;
     zip.write_all(&library)?;
+    let points = phase_loop::nominal_loop();
+    zip.start_file("documentation/index.html", options)?;
+    zip.write_all(documentation::index_html(&points, &guid()).as_bytes())?;
+    zip.start_file("model.png", options)?;
+    zip.write_all(&icon::model_png(&points)?)?;
     zip.finish()?;
     fs::write(fmu_dir.join("modelDescription.xml"), &xml)?;
     println!("wrote {}", fmu_path.display());

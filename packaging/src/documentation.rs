@@ -1,0 +1,124 @@
+//! `documentation/index.html`: what the block is, its variables (from the table), its models
+//! with their references, and a phase plot of the stiction signature (inline SVG).
+
+use stiction_valve::model::ModelKind;
+use stiction_valve::variables::{Start, VARIABLES};
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+fn model_note(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Revised => {
+            "The default. Breaks away when the pent-up command exceeds fs, jumps by J, follows OP fd behind, sticks whenever OP stops or reverses unless the reversal at once exceeds fs. Matches the physical expectation in all 15 ISA cases."
+        }
+        ModelKind::TwoLayer => {
+            "The model the 2015 paper revises: a slipping valve keeps slipping while the pent-up command exceeds |fd|, so a sudden reversal between fd and fs slips backwards."
+        }
+        ModelKind::He => {
+            "One state (the residual command). No input saturation, as published: MV can leave 0-100 %. Restarts after every J on a slow ramp, drawing a staircase."
+        }
+        ModelKind::Kano => {
+            "S and J form: remembers where it stopped; needs J to go on the same way and S to reverse."
+        }
+        ModelKind::Choudhury => {
+            "S and J form with a stick point x_ss: J when pushed on the way it went, fs when pushed the other way."
+        }
+    }
+}
+
+fn phase_svg(points: &[(f64, f64)]) -> String {
+    let (w, h, m) = (360.0, 360.0, 40.0);
+    let px = |op: f64| m + op / 100.0 * (w - 2.0 * m);
+    let py = |mv: f64| h - m - mv / 100.0 * (h - 2.0 * m);
+    let path: Vec<String> = points
+        .iter()
+        .map(|&(op, mv)| format!("{:.1},{:.1}", px(op), py(mv)))
+        .collect();
+    let mut svg = format!(
+        "<svg xmlns='http://www.w3.org/2000/svg' width='{w}' height='{h}' font-family='sans-serif' font-size='12'>\
+         <rect x='{m}' y='{m}' width='{}' height='{}' fill='none' stroke='#444'/>\
+         <line x1='{}' y1='{}' x2='{}' y2='{}' stroke='#aaa' stroke-dasharray='4 3'/>\
+         <polyline fill='none' stroke='#1f77b4' stroke-width='2' points='{}'/>",
+        w - 2.0 * m,
+        h - 2.0 * m,
+        px(0.0),
+        py(0.0),
+        px(100.0),
+        py(100.0),
+        path.join(" ")
+    );
+    for tick in [0.0, 50.0, 100.0] {
+        svg.push_str(&format!(
+            "<text x='{:.1}' y='{:.1}' text-anchor='middle'>{tick}</text><text x='{:.1}' y='{:.1}' text-anchor='end'>{tick}</text>",
+            px(tick),
+            h - m + 16.0,
+            m - 6.0,
+            py(tick) + 4.0
+        ));
+    }
+    svg.push_str(&format!(
+        "<text x='{:.1}' y='{:.1}' text-anchor='middle'>OP (%)</text>\
+         <text x='12' y='{:.1}' transform='rotate(-90 12 {:.1})' text-anchor='middle'>MV (%)</text></svg>",
+        w / 2.0,
+        h - 6.0,
+        h / 2.0,
+        h / 2.0
+    ));
+    svg
+}
+
+pub fn index_html(points: &[(f64, f64)], guid: &str) -> String {
+    let mut rows = String::new();
+    for v in VARIABLES {
+        let start = match v.start {
+            Some(Start::Real(x)) => format!("{x}"),
+            Some(Start::Integer(n)) => format!("{n}"),
+            None => String::new(),
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            v.name,
+            v.causality.as_str(),
+            v.var_type,
+            v.unit.unwrap_or(""),
+            start,
+            escape(v.description)
+        ));
+    }
+    let mut models = String::new();
+    for kind in ModelKind::ALL {
+        models.push_str(&format!(
+            "<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td></tr>\n",
+            kind.code(),
+            kind.name(),
+            escape(kind.reference()),
+            escape(model_note(kind))
+        ));
+    }
+    format!(
+        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>StictionValve</title>\
+<style>body{{font-family:sans-serif;max-width:900px;margin:auto;padding:1em}}table{{border-collapse:collapse}}\
+td,th{{border:1px solid #bbb;padding:4px 8px;vertical-align:top}}</style></head><body>\n\
+<h1>StictionValve</h1>\n\
+<p>A sticky control valve as an FMI 2.0 Co-Simulation block. Put it between a controller and a \
+process: the controller output <code>OP</code> goes in, the stem position <code>MV</code> comes \
+out, lagging, sticking and jumping as a valve with stiction does.</p>\n\
+<p><b>Timing.</b> One sample per communication step: <code>fmi2DoStep(t, h)</code> samples the OP \
+set for time t, and from then on MV and <code>stuck</code> report that sample. MV has no direct \
+feedthrough from OP, so a loop through the valve is never algebraic. After initialisation the \
+valve rests at the initial OP (MV = clamp(OP, 0, 100), stuck).</p>\n\
+<p><b>Parameters.</b> fs is the static friction band, fd the dynamic band: with the stickband \
+plus deadband S and the slip jump J, fs = (S + J)/2 and fd = (S - J)/2. A valid valve has \
+fs &gt;= 0 and |fd| &lt;= fs (fd &lt; 0 when J &gt; S). fs = fd = 0 is an ideal valve.</p>\n\
+<h2>Variables</h2>\n<table><tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>meaning</th></tr>\n{rows}</table>\n\
+<h2>Models</h2>\n<table><tr><th>model</th><th>name</th><th>reference</th><th>behaviour</th></tr>\n{models}</table>\n\
+<h2>The stiction signature</h2>\n<p>OP-MV phase plot of the revised model, nominal valve \
+(fs = 32.22 %, fd = 26.72 %), OP = 50 + 45 sin(2&pi;t/4 s) sampled every 0.01 s. The dashed line is \
+an ideal valve.</p>\n{}\n<p><small>GUID {guid}</small></p>\n</body></html>\n",
+        phase_svg(points)
+    )
+}

@@ -5,6 +5,8 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
+# The C API tests load the cdylib, which `cargo test` alone does not build.
+cargo build --workspace
 cargo test --workspace
 cargo run --release -p packaging
 .venv/bin/python -m pytest -q tests/python

@@ -111,6 +111,14 @@ impl Slave {
         self.state = MachineState::Fatal;
     }
 
+    /// After a call returned fmi2Error: everything else is kept as it was, for diagnosis and
+    /// for fmi2SetFMUstate or fmi2Reset to go on from.
+    pub fn set_error(&mut self) {
+        if self.state != MachineState::Fatal {
+            self.state = MachineState::Error;
+        }
+    }
+
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> FmiResult<()> {
         self.require(Call::SetupExperiment)?;
         if !start_time.is_finite() {

@@ -8,16 +8,21 @@ pub enum MachineState {
     InitializationMode,
     StepComplete,
     Terminated,
+    /// A call returned fmi2Error (FMI 2.0 section 2.1.3): the simulation cannot go on until
+    /// fmi2SetFMUstate restores an earlier state or fmi2Reset starts again; outputs stay
+    /// readable for diagnosis.
+    Error,
     /// A panic was caught inside the FMU: only fmi2FreeInstance is allowed.
     Fatal,
 }
 
 impl MachineState {
-    pub const ALL: [MachineState; 5] = [
+    pub const ALL: [MachineState; 6] = [
         MachineState::Instantiated,
         MachineState::InitializationMode,
         MachineState::StepComplete,
         MachineState::Terminated,
+        MachineState::Error,
         MachineState::Fatal,
     ];
 
@@ -28,6 +33,7 @@ impl MachineState {
             Self::StepComplete => 2,
             Self::Terminated => 3,
             Self::Fatal => 4,
+            Self::Error => 5,
         }
     }
 
@@ -105,19 +111,22 @@ impl Call {
         }
     }
 
-    /// The table of allowed states (FMI 2.0 section 4.2.4; this FMU never is in
-    /// StepInProgress, StepFailed or StepCanceled since its steps are synchronous and cannot fail).
+    /// The table of allowed states (FMI 2.0 section 4.2.4). This FMU is never in
+    /// StepInProgress, StepFailed or StepCanceled: its steps are synchronous and only fail on
+    /// bad input, which is fmi2Error.
     pub fn allowed_in(self, state: MachineState) -> bool {
         use MachineState::*;
         match self {
             Self::SetupExperiment | Self::EnterInitializationMode => state == Instantiated,
             Self::ExitInitializationMode => state == InitializationMode,
             Self::Terminate | Self::DoStep => state == StepComplete,
-            Self::GetReal
-            | Self::GetInteger
-            | Self::GetBoolean
-            | Self::GetString
-            | Self::GetDirectionalDerivative => {
+            Self::GetReal | Self::GetInteger | Self::GetBoolean | Self::GetString => {
+                matches!(
+                    state,
+                    InitializationMode | StepComplete | Terminated | Error
+                )
+            }
+            Self::GetDirectionalDerivative => {
                 matches!(state, InitializationMode | StepComplete | Terminated)
             }
             Self::SetReal
@@ -127,13 +136,13 @@ impl Call {
             | Self::SetRealInputDerivatives => {
                 matches!(state, Instantiated | InitializationMode | StepComplete)
             }
-            Self::GetRealOutputDerivatives | Self::GetStatus => {
-                matches!(state, StepComplete | Terminated)
-            }
+            Self::GetRealOutputDerivatives => matches!(state, StepComplete | Terminated),
+            Self::GetStatus => matches!(state, StepComplete | Terminated | Error),
             Self::CancelStep => false,
+            // A state saved in error would only restore the error.
+            Self::GetFmuState => !matches!(state, Error | Fatal),
             Self::SetDebugLogging
             | Self::Reset
-            | Self::GetFmuState
             | Self::SetFmuState
             | Self::FreeFmuState
             | Self::SerializedFmuStateSize
@@ -159,6 +168,27 @@ mod tests {
     fn fatal_allows_nothing_but_free() {
         for call in [Call::Reset, Call::GetReal, Call::SetFmuState, Call::DoStep] {
             assert!(!call.allowed_in(MachineState::Fatal));
+        }
+    }
+
+    #[test]
+    fn error_allows_diagnosis_and_recovery_only() {
+        let e = MachineState::Error;
+        for call in [
+            Call::GetReal,
+            Call::Reset,
+            Call::SetFmuState,
+            Call::GetStatus,
+        ] {
+            assert!(call.allowed_in(e), "{call:?}");
+        }
+        for call in [
+            Call::DoStep,
+            Call::SetReal,
+            Call::GetFmuState,
+            Call::Terminate,
+        ] {
+            assert!(!call.allowed_in(e), "{call:?}");
         }
     }
 

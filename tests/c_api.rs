@@ -192,25 +192,71 @@ fn null_arrays_and_unknown_references_are_errors() {
 #[test]
 fn bad_parameters_are_refused_with_the_variable_named() {
     let fmu = load();
-    let valve = Instance::initialising(&fmu, "bad-params");
-    assert_eq!(valve.set_reals(&[FS], &[-1.0]), ERROR);
-    assert!(valve.logged("fs = -1"));
-    assert_eq!(valve.set_reals(&[FD], &[f64::NAN]), ERROR);
-    assert!(valve.logged("fd = NaN"));
-    assert_eq!(valve.set_reals(&[FS], &[f64::INFINITY]), ERROR);
+    let cases: [(&str, u32, f64, &str); 4] = [
+        ("fs-negative", FS, -1.0, "fs = -1"),
+        ("fd-nan", FD, f64::NAN, "fd = NaN"),
+        ("fs-inf", FS, f64::INFINITY, "fs = inf"),
+        ("fs-nan", FS, f64::NAN, "fs = NaN"),
+    ];
+    for (name, vr, value, message) in cases {
+        let valve = Instance::initialising(&fmu, name);
+        assert_eq!(valve.set_reals(&[vr], &[value]), ERROR, "{name}");
+        assert!(valve.logged(message), "{name}: {:?}", valve.messages());
+        // Nothing was changed: the defaults are still there to read.
+        assert_eq!(valve.get_real(FS), Ok(32.22));
+        assert_eq!(valve.get_real(FD), Ok(26.72));
+        assert_in_error_state(&valve);
+    }
+    let valve = Instance::initialising(&fmu, "model-9");
     assert_eq!(valve.set_integers(&[MODEL], &[9]), ERROR);
     assert!(valve.logged("model = 9"));
-    // Still the defaults: every refused call left them alone.
-    assert_eq!(valve.get_real(FS), Ok(32.22));
-    assert_eq!(valve.get_real(FD), Ok(26.72));
+    assert_in_error_state(&valve);
+
     // |fd| > fs is a relation, checked when initialisation ends.
+    let valve = Instance::initialising(&fmu, "fd-beyond-fs");
     assert_eq!(valve.set_reals(&[FS, FD], &[1.0, 2.0]), OK);
     // SAFETY: a live instance.
     assert_eq!(unsafe { fmu.fmi2ExitInitializationMode(valve.c) }, ERROR);
     assert!(valve.logged("exceeds fs"));
-    assert_eq!(valve.set_reals(&[FD], &[-1.0]), OK);
+    assert_in_error_state(&valve);
+}
+
+/// After fmi2Error the instance only allows diagnosis and recovery (FMI 2.0 section 2.1.3):
+/// outputs are readable, a step is refused, and fmi2Reset starts again.
+fn assert_in_error_state(valve: &Instance) {
+    assert!(valve.get_real(MV).is_ok(), "outputs stay readable");
+    assert_eq!(valve.step(0.0, 0.01), ERROR);
+    assert!(
+        valve.logged("not allowed in state Error"),
+        "{:?}",
+        valve.messages()
+    );
     // SAFETY: a live instance.
-    assert_eq!(unsafe { fmu.fmi2ExitInitializationMode(valve.c) }, OK);
+    assert_eq!(unsafe { valve.fmu.fmi2Reset(valve.c) }, OK);
+    assert_eq!(
+        valve.set_reals(&[FS], &[10.0]),
+        OK,
+        "usable again after fmi2Reset"
+    );
+}
+
+/// Saves the instance's state, for going on after an error as FMI 2.0 prescribes.
+fn save(valve: &Instance) -> fmi2FMUstate {
+    let mut state: fmi2FMUstate = ptr::null_mut();
+    // SAFETY: a live instance and a NULL slot.
+    assert_eq!(
+        unsafe { valve.fmu.fmi2GetFMUstate(valve.c, &mut state) },
+        OK
+    );
+    state
+}
+
+fn restore_and_free(valve: &Instance, mut state: fmi2FMUstate) {
+    // SAFETY: a state of this instance.
+    unsafe {
+        assert_eq!(valve.fmu.fmi2SetFMUstate(valve.c, state), OK);
+        assert_eq!(valve.fmu.fmi2FreeFMUstate(valve.c, &mut state), OK);
+    }
 }
 
 #[test]
@@ -220,10 +266,14 @@ fn nan_op_fails_the_step_and_keeps_the_state() {
     assert_eq!(valve.sample(0.0, 0.01, 55.0), OK);
     assert_eq!(valve.mv(), 52.0);
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let saved = save(&valve);
         assert_eq!(valve.sample(0.01, 0.01, bad), ERROR);
-        assert_eq!(valve.mv(), 52.0);
+        assert_eq!(valve.mv(), 52.0, "the valve state is left as it was");
+        assert_eq!(valve.get_bool(STUCK), Ok(false));
+        restore_and_free(&valve, saved);
     }
     assert!(valve.logged("OP = NaN"));
+    assert!(valve.logged("OP = inf"));
     // The valve goes on as if the bad samples never happened: still slipping, follows 3 behind.
     assert_eq!(valve.sample(0.01, 0.01, 56.0), OK);
     assert_eq!(valve.mv(), 53.0);
@@ -233,34 +283,81 @@ fn nan_op_fails_the_step_and_keeps_the_state() {
 fn step_size_time_and_fixed_parameters_are_checked() {
     let fmu = load();
     let valve = Instance::running(&fmu, "step-checks", 32.22, 26.72, 1, 0.0);
-    assert_eq!(valve.step(0.0, 0.0), ERROR);
-    assert_eq!(valve.step(0.0, -0.01), ERROR);
-    assert!(valve.logged("communicationStepSize = -0.01"));
-    assert_eq!(valve.step(0.5, 0.01), ERROR);
-    assert!(valve.logged("does not match the FMU's time 0"));
-    assert_eq!(valve.set_reals(&[FS], &[1.0]), ERROR);
-    assert!(valve.logged("fs is a fixed parameter"));
-    assert_eq!(valve.set_integers(&[MODEL], &[2]), ERROR);
+    let refused = |what: &dyn Fn() -> fmi_sys::fmi2::fmi2Status, message: &str| {
+        let saved = save(&valve);
+        assert_eq!(what(), ERROR, "{message}");
+        assert!(valve.logged(message), "{message}: {:?}", valve.messages());
+        restore_and_free(&valve, saved);
+    };
+    refused(
+        &|| valve.step(0.0, 0.0),
+        "communicationStepSize = 0 must be",
+    );
+    refused(&|| valve.step(0.0, -0.01), "communicationStepSize = -0.01");
+    refused(&|| valve.step(0.0, f64::NAN), "communicationStepSize = NaN");
+    refused(&|| valve.step(0.5, 0.01), "does not match the FMU's time 0");
+    refused(
+        &|| valve.set_reals(&[FS], &[1.0]),
+        "fs is a fixed parameter",
+    );
+    refused(
+        &|| valve.set_integers(&[MODEL], &[2]),
+        "model is a fixed parameter",
+    );
+    refused(&|| valve.set_reals(&[MV], &[1.0]), "MV is an output");
     assert_eq!(valve.step(0.0, 0.01), OK);
+    assert_eq!(valve.get_real(FS), Ok(32.22));
+}
+
+#[test]
+fn stop_time_is_enforced() {
+    let fmu = load();
+    let valve = Instance::new(&fmu, "stop-time");
+    // SAFETY: a live instance.
+    unsafe {
+        assert_eq!(fmu.fmi2SetupExperiment(valve.c, 0, 0.0, 0.0, 1, 0.02), OK);
+        assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), OK);
+        assert_eq!(fmu.fmi2ExitInitializationMode(valve.c), OK);
+    }
+    assert_eq!(valve.step(0.0, 0.01), OK);
+    assert_eq!(valve.step(0.01, 0.01), OK);
+    assert_eq!(valve.step(0.02, 0.01), ERROR);
+    assert!(valve.logged("passes the stop time"));
 }
 
 #[test]
 fn wrong_call_order_is_an_error_naming_function_and_state() {
     let fmu = load();
     let valve = Instance::new(&fmu, "call-order");
+    // SAFETY: a live instance throughout.
+    let reset = || assert_eq!(unsafe { fmu.fmi2Reset(valve.c) }, OK);
     assert_eq!(valve.step(0.0, 0.01), ERROR);
     assert!(valve.logged("fmi2DoStep is not allowed in state Instantiated"));
+    reset();
     assert_eq!(valve.get_real(MV), Err(ERROR));
+    assert!(valve.logged("fmi2GetReal is not allowed in state Instantiated"));
+    reset();
     // SAFETY: a live instance.
     unsafe {
         assert_eq!(fmu.fmi2ExitInitializationMode(valve.c), ERROR);
+        reset();
         assert_eq!(fmu.fmi2Terminate(valve.c), ERROR);
+        reset();
         assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), OK);
         assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), ERROR);
+        assert!(
+            valve.logged("fmi2EnterInitializationMode is not allowed in state InitializationMode")
+        );
+        reset();
+        assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), OK);
         assert_eq!(fmu.fmi2ExitInitializationMode(valve.c), OK);
         assert_eq!(fmu.fmi2Terminate(valve.c), OK);
         assert_eq!(fmu.fmi2DoStep(valve.c, 0.0, 0.01, 0), ERROR);
-        assert_eq!(fmu.fmi2Reset(valve.c), OK);
+        assert!(valve.logged("fmi2DoStep is not allowed in state Terminated"));
+        // In the Error state only diagnosis and recovery are allowed.
+        assert_eq!(fmu.fmi2Terminate(valve.c), ERROR);
+        assert!(valve.logged("fmi2Terminate is not allowed in state Error"));
+        reset();
         assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), OK);
     }
 }
@@ -397,9 +494,13 @@ fn bad_state_bytes_are_rejected_and_change_nothing() {
             unsafe { fmu.fmi2DeSerializeFMUstate(valve.c, input.as_ptr(), input.len(), &mut out) };
         assert_eq!(status, ERROR, "{what}");
         assert!(out.is_null(), "{what}: no state was made");
+        assert_eq!(valve.mv(), 52.0, "{what}: the instance keeps its state");
+        // SAFETY: the state came from this FMU.
+        assert_eq!(unsafe { fmu.fmi2SetFMUstate(valve.c, state) }, OK);
     }
     assert!(valve.logged("check sum"));
-    assert_eq!(valve.mv(), 52.0, "the instance keeps its state");
+    assert!(valve.logged("not a StictionValve FMU state"));
+    assert!(valve.logged("truncated") || valve.logged("body length"));
     assert_eq!(valve.sample(0.1, 0.1, 56.0), OK);
     assert_eq!(valve.mv(), 53.0);
     // SAFETY: the state came from this FMU.
@@ -410,13 +511,16 @@ fn bad_state_bytes_are_rejected_and_change_nothing() {
 fn unsupported_functions_say_so() {
     let fmu = load();
     let valve = Instance::running(&fmu, "unsupported", 1.0, 1.0, 1, 0.0);
+    let saved = save(&valve);
     // SAFETY: a live instance; the unsupported calls read none of their arrays.
     unsafe {
         assert_eq!(fmu.fmi2CancelStep(valve.c), ERROR);
+        assert_eq!(fmu.fmi2SetFMUstate(valve.c, saved), OK);
         assert_eq!(
-            fmu.fmi2SetRealInputDerivatives(valve.c, ptr::null(), 0, ptr::null(), ptr::null()),
+            fmu.fmi2GetRealOutputDerivatives(valve.c, ptr::null(), 0, ptr::null(), ptr::null_mut()),
             ERROR
         );
+        assert_eq!(fmu.fmi2SetFMUstate(valve.c, saved), OK);
         let mut terminated = 1;
         assert_eq!(
             fmu.fmi2GetBooleanStatus(
@@ -438,4 +542,5 @@ fn unsupported_functions_say_so() {
         );
     }
     assert!(valve.logged("fmi2CancelStep"));
+    restore_and_free(&valve, saved);
 }

@@ -69,18 +69,18 @@ impl Component {
     }
 
     /// Logs the outcome of a call and turns it into a status.
-    pub fn status(&self, result: FmiResult<()>) -> fmi2Status {
+    pub fn status(&mut self, result: FmiResult<()>) -> fmi2Status {
         match result {
             Ok(()) => fmi2Status_fmi2OK,
-            Err(e) => {
-                self.logger.error(&e.0);
-                fmi2Status_fmi2Error
-            }
+            Err(e) => self.fail(&e.0),
         }
     }
 
-    /// Logs `message` as an error and returns fmi2Error.
-    pub fn fail(&self, message: &str) -> fmi2Status {
+    /// Logs `message` as an error, moves the instance to the Error state (FMI 2.0: after
+    /// fmi2Error only diagnosis, fmi2SetFMUstate, fmi2Reset or fmi2FreeInstance) and returns
+    /// fmi2Error. The valve's state itself is untouched.
+    pub fn fail(&mut self, message: &str) -> fmi2Status {
+        self.slave.set_error();
         self.logger.error(message);
         fmi2Status_fmi2Error
     }

@@ -30,7 +30,7 @@ unsafe fn text(s: fmi2String) -> Option<String> {
     }
 }
 
-fn null_argument(component: &Component, call: Call, what: &str) -> fmi2Status {
+fn null_argument(component: &mut Component, call: Call, what: &str) -> fmi2Status {
     component.fail(&format!("{}: {what} is a NULL pointer", call.name()))
 }
 
@@ -301,7 +301,7 @@ get_set!(
 
 /// The FMU has no String variables: only an empty request succeeds.
 fn no_strings(
-    component: &Component,
+    component: &mut Component,
     call: Call,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -519,7 +519,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     })
 }
 
-fn unsupported(component: &Component, call: Call, why: &str) -> fmi2Status {
+fn unsupported(component: &mut Component, call: Call, why: &str) -> fmi2Status {
     if let Err(e) = component.slave.require(call) {
         return component.status(Err(e));
     }
@@ -629,7 +629,7 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
 
 /// Checks the state and the output pointer of a status query, then answers it.
 fn status_query<T>(
-    component: &Component,
+    component: &mut Component,
     value: *mut T,
     answer: impl FnOnce(&Component) -> Option<T>,
 ) -> fmi2Status {

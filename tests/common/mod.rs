@@ -35,8 +35,15 @@ pub fn library_path() -> PathBuf {
 }
 
 pub fn load() -> Fmi2Binding {
+    let path = library_path();
+    assert!(
+        path.exists(),
+        "{} is missing: `cargo test` does not build the cdylib; run `cargo build` first \
+         (scripts/test.sh does)",
+        path.display()
+    );
     // SAFETY: loading the FMU library built from this crate.
-    unsafe { Fmi2Binding::new(library_path()) }.expect("the FMU library loads")
+    unsafe { Fmi2Binding::new(path) }.expect("the FMU library loads")
 }
 
 /// Every message the FMUs logged, as (instance name, message).

@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # Installs everything the project needs on a fresh machine of the project's kind:
-# libclang-dev (fmi-sys runs bindgen at build time) and a Python venv with pinned packages.
+# libclang-dev (fmi-sys runs bindgen at build time), libtbb12 (ecospy's native library needs it)
+# and a Python venv with pinned packages.
 # Safe to run again: each step is skipped when it is already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if ! ldconfig -p 2>/dev/null | grep -q 'libclang\(-[0-9.]*\)\?\.so'; then
-  echo "setup: installing libclang-dev (apt)"
+missing=()
+ldconfig -p 2>/dev/null | grep -q 'libclang\(-[0-9.]*\)\?\.so' || missing+=(libclang-dev)
+ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12' || missing+=(libtbb12)
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]} (apt)"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
-  apt-get install -y -qq libclang-dev >/dev/null
+  apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
 if [ ! -x .venv/bin/python ]; then

@@ -1,0 +1,101 @@
+"""The packaged FMU driven step by step by four independent importers.
+
+Each driver takes an OP sequence and returns MV after each step: mv[k] answers OP[k], which was
+set before the k-th fmi2DoStep. Before initialisation OP is OP[0], so the valve rests there.
+"""
+
+import subprocess
+
+import numpy as np
+
+from .simulate import FMU, ROOT
+from .suite import STEP
+
+VR_OP, VR_MV, VR_FS, VR_FD, VR_MODEL = 1, 2, 4, 5, 6
+
+
+def fmpy_steps(ops, fs, fd, model, fmu=FMU):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(str(fmu))
+    unzipped = extract(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="valve")
+    slave.instantiate()
+    try:
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        slave.setReal([VR_FS, VR_FD, VR_OP], [fs, fd, float(ops[0])])
+        slave.setInteger([VR_MODEL], [int(model)])
+        slave.exitInitializationMode()
+        mv = []
+        for k, op in enumerate(ops):
+            slave.setReal([VR_OP], [float(op)])
+            slave.doStep(currentCommunicationPoint=k * STEP, communicationStepSize=STEP)
+            mv.append(slave.getReal([VR_MV])[0])
+        slave.terminate()
+    finally:
+        slave.freeInstance()
+    return np.array(mv)
+
+
+def libcosim_steps(ops, fs, fd, model, fmu=FMU):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    execution = CosimExecution.from_step_size(step_size=int(round(STEP * 1e9)))
+    index = execution.add_local_slave(CosimLocalSlave(fmu_path=str(fmu), instance_name="valve"))
+    execution.real_initial_value(index, VR_FS, fs)
+    execution.real_initial_value(index, VR_FD, fd)
+    execution.real_initial_value(index, VR_OP, float(ops[0]))
+    execution.integer_initial_value(index, VR_MODEL, int(model))
+    override = CosimManipulator.create_override()
+    execution.add_manipulator(override)
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    mv = []
+    for op in ops:
+        override.slave_real_values(index, [VR_OP], [float(op)])
+        execution.step()
+        mv.append(observer.last_real_values(index, [VR_MV])[0])
+    return np.array(mv)
+
+
+def ecos_steps(ops, fs, fd, model, fmu=FMU):
+    from ecospy import EcosSimulation, EcosSimulationStructure
+
+    structure = EcosSimulationStructure()
+    structure.add_model("valve", str(fmu))
+    structure.add_parameter_set(
+        "valve", {"valve::fs": fs, "valve::fd": fd, "valve::model": int(model),
+                  "valve::OP": float(ops[0])})
+    mv = []
+    with EcosSimulation(structure=structure, step_size=STEP) as sim:
+        sim.init(parameter_set="valve")
+        for op in ops:
+            sim.set_real("valve::OP", float(op))
+            sim.step()
+            mv.append(sim.get_real("valve::MV"))
+        sim.terminate()
+    return np.array(mv)
+
+
+RUST_IMPORTER = ROOT / "target" / "debug" / "rust-importer"
+
+
+def rust_fmi_steps(ops, fs, fd, model, fmu=FMU):
+    """The workspace's `rust-importer` binary (the rust-fmi `fmi` crate); OPs on stdin."""
+    if not RUST_IMPORTER.exists():
+        raise FileNotFoundError(f"{RUST_IMPORTER} is missing: run `cargo build -p rust-importer`")
+    result = subprocess.run(
+        [str(RUST_IMPORTER), str(fmu), repr(fs), repr(fd), str(int(model))],
+        input="\n".join(repr(float(op)) for op in ops), capture_output=True, text=True,
+        check=True)
+    return np.array([float(line) for line in result.stdout.split()])
+
+
+IMPORTERS = {"fmpy": fmpy_steps, "libcosim": libcosim_steps, "ecos": ecos_steps,
+             "rust-fmi": rust_fmi_steps}

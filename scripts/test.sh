@@ -10,3 +10,4 @@ cargo build --workspace
 cargo test --workspace
 cargo run --release -p packaging
 .venv/bin/python -m pytest -q tests/python
+bash scripts/leak-check.sh

@@ -3,8 +3,8 @@
 use serde::Serialize;
 
 use crate::variables::{
-    self, Causality, FMI_VERSION, LOG_CATEGORIES, MODEL_IDENTIFIER, MODEL_NAME, PERCENT, Start,
-    VARIABLES, VarType, Variable,
+    self, Causality, FMI_VERSION, LOG_CATEGORIES, MODEL_IDENTIFIER, MODEL_NAME, Start, VARIABLES,
+    VarType, Variable,
 };
 
 /// The default experiment: the ISA dynamic test's length, on the ISA communication grid.
@@ -250,7 +250,8 @@ pub fn model_description_xml() -> Result<String, quick_xml::SeError> {
         co_simulation: CoSimulation {
             model_identifier: MODEL_IDENTIFIER,
             can_handle_variable_communication_step_size: true,
-            can_interpolate_inputs: false,
+            // OP's first derivative extrapolates it between sample instants (Ts > 0).
+            can_interpolate_inputs: true,
             max_output_derivative_order: 0,
             can_run_asynchronuously: false,
             can_be_instantiated_only_once_per_process: false,
@@ -260,7 +261,10 @@ pub fn model_description_xml() -> Result<String, quick_xml::SeError> {
             provides_directional_derivative: false,
         },
         unit_definitions: UnitDefinitions {
-            units: vec![Unit { name: PERCENT }],
+            units: variables::units()
+                .into_iter()
+                .map(|name| Unit { name })
+                .collect(),
         },
         log_categories: LogCategories {
             categories: LOG_CATEGORIES

@@ -4,13 +4,15 @@
 //! - [`model`]: the published stiction models, pure safe Rust, one file each.
 //! - [`variables`]: the one table of FMU variables, from which everything else is derived.
 //! - [`description`]: writes `modelDescription.xml` from that table.
-//! - [`slave`], [`state_machine`], [`saved_state`]: the co-simulation logic, still safe Rust.
+//! - [`slave`], [`sampling`], [`state_machine`], [`saved_state`]: the co-simulation logic,
+//!   still safe Rust.
 //! - `fmi`: the thin C boundary, the only place with `unsafe`.
 
 pub mod description;
 #[allow(unsafe_code)]
 mod fmi;
 pub mod model;
+pub mod sampling;
 pub mod saved_state;
 pub mod slave;
 pub mod state_machine;

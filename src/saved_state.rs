@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! magic "SVSTATE\0" | version u16 | interface digest u128 | body length u32 | body | check u64
-//! body: machine state u8 | model i32 | fs, fd, op, time f64 | has stop u8 | stop f64
+//! body: machine state u8 | model i32 | fs, fd, op, dOP/dt, Ts, time f64 | has stop u8 | stop f64
 //!       | running u8 [ | model kind u8 | word count u8 | words f64... ]
 //! ```
 //! The interface digest rejects states of another FMU or another interface version; the check
@@ -14,7 +14,8 @@ use crate::state_machine::MachineState;
 use crate::variables::{self, fnv1a_128};
 
 const MAGIC: &[u8; 8] = b"SVSTATE\0";
-pub const FORMAT_VERSION: u16 = 1;
+/// 2: Ts and the pending input derivative.
+pub const FORMAT_VERSION: u16 = 2;
 
 fn interface_digest() -> u128 {
     fnv1a_128(variables::guid().as_bytes())
@@ -28,7 +29,14 @@ pub fn to_bytes(slave: &Slave) -> Vec<u8> {
     let mut body = Vec::with_capacity(96);
     body.push(slave.state.code());
     body.extend(slave.model.to_le_bytes());
-    for x in [slave.fs, slave.fd, slave.op, slave.time] {
+    for x in [
+        slave.fs,
+        slave.fd,
+        slave.op,
+        slave.op_slope,
+        slave.ts,
+        slave.time,
+    ] {
         body.extend(x.to_le_bytes());
     }
     body.push(u8::from(slave.stop_time.is_some()));
@@ -121,7 +129,8 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
     let state = MachineState::from_code(state_code)
         .ok_or_else(|| format!("machine state code {state_code} is unknown"))?;
     let model = i32::from_le_bytes(reader.take()?);
-    let (fs, fd, op, time) = (reader.f64()?, reader.f64()?, reader.f64()?, reader.f64()?);
+    let (fs, fd, op) = (reader.f64()?, reader.f64()?, reader.f64()?);
+    let (op_slope, ts, time) = (reader.f64()?, reader.f64()?, reader.f64()?);
     let has_stop = reader.flag("stop time")?;
     let stop = reader.f64()?;
     let running = if reader.flag("running")? {
@@ -149,6 +158,11 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
     if !time.is_finite() || (has_stop && !stop.is_finite()) {
         return Err("the saved time is not finite".into());
     }
+    if !(op_slope.is_finite() && ts.is_finite() && ts >= 0.0) {
+        return Err(format!(
+            "the saved dOP/dt = {op_slope} or Ts = {ts} is not a valid value"
+        ));
+    }
     if ModelKind::from_code(model).is_none() {
         return Err(format!("the saved model parameter {model} is not a model"));
     }
@@ -166,6 +180,8 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
         fd,
         model,
         op,
+        op_slope,
+        ts,
         time,
         stop_time: has_stop.then_some(stop),
         running,
@@ -185,7 +201,7 @@ mod tests {
         slave.exit_initialization_mode().unwrap();
         for (k, op) in [10.0, 40.0, 45.0].into_iter().enumerate() {
             slave.set_reals(&[vr::OP], &[op]).unwrap();
-            slave.do_step(k as f64 * 0.01, 0.01).unwrap();
+            slave.do_step(k as f64 * 0.01, 0.01, |_| {}).unwrap();
         }
         slave
     }

@@ -4,10 +4,11 @@
 use std::fmt;
 
 use crate::model::{Friction, ModelKind, Output, Valve};
+use crate::sampling::samples_in;
 use crate::state_machine::{Call, MachineState};
 use crate::variables::{
-    self, Causality, DEFAULT_FD, DEFAULT_FS, DEFAULT_MODEL, DEFAULT_OP, VarType, Variability,
-    Variable, vr,
+    self, Causality, DEFAULT_FD, DEFAULT_FS, DEFAULT_MODEL, DEFAULT_OP, DEFAULT_TS, VarType,
+    Variability, Variable, vr,
 };
 
 /// A rejected call: the message says which call, which variable and why. Nothing was changed.
@@ -33,13 +34,23 @@ pub struct Running {
     pub valve: Valve,
 }
 
-/// What a step did, for event logging.
+/// What happened inside a step, for event logging.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StepReport {
-    pub time: f64,
-    pub before: Output,
-    pub after: Output,
+pub enum StepEvent {
+    /// The valve broke away or stuck at the sample for `time`.
+    Changed {
+        time: f64,
+        before: Output,
+        after: Output,
+    },
+    /// OP was held and the sample at `time` left the valve as it was, so the `skipped` samples
+    /// after it in this step would too: they were not computed.
+    FixedPoint { time: f64, skipped: i64 },
 }
+
+/// Most samples one step may compute while OP varies (about a second of work); a held OP
+/// reaches a fixed point and costs nothing however long the step.
+pub const MAX_VARYING_SAMPLES_PER_STEP: i64 = 100_000_000;
 
 /// Everything an FMU state holds; `Slave` is exactly this plus nothing, so a snapshot is a clone.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,6 +60,9 @@ pub struct Slave {
     pub(crate) fd: f64,
     pub(crate) model: i32,
     pub(crate) op: f64,
+    /// dOP/dt from fmi2SetRealInputDerivatives, for the next step only.
+    pub(crate) op_slope: f64,
+    pub(crate) ts: f64,
     pub(crate) time: f64,
     pub(crate) stop_time: Option<f64>,
     pub(crate) running: Option<Running>,
@@ -75,6 +89,8 @@ impl Slave {
             fd: DEFAULT_FD,
             model: DEFAULT_MODEL,
             op: DEFAULT_OP,
+            op_slope: 0.0,
+            ts: DEFAULT_TS,
             time: 0.0,
             stop_time: None,
             running: None,
@@ -229,7 +245,7 @@ impl Slave {
         for (&vr, &value) in vrs.iter().zip(values) {
             let var = self.settable(call, vr, VarType::Real)?;
             let valid = match vr {
-                vr::FS => value.is_finite() && value >= 0.0,
+                vr::FS | vr::TS => value.is_finite() && value >= 0.0,
                 vr::FD => value.is_finite(),
                 // A NaN OP is refused by the step that would sample it (SPEC section 4).
                 _ => true,
@@ -238,7 +254,11 @@ impl Slave {
                 return error(format!(
                     "fmi2SetReal: {} = {value} is invalid: it must be a finite number{}",
                     var.name,
-                    if vr == vr::FS { " >= 0" } else { "" }
+                    if matches!(vr, vr::FS | vr::TS) {
+                        " >= 0"
+                    } else {
+                        ""
+                    }
                 ));
             }
         }
@@ -247,8 +267,47 @@ impl Slave {
                 vr::OP => self.op = value,
                 vr::FS => self.fs = value,
                 vr::FD => self.fd = value,
+                vr::TS => self.ts = value,
                 _ => {}
             }
+        }
+        Ok(())
+    }
+
+    /// fmi2SetRealInputDerivatives: the first derivative of OP at the current time, which the
+    /// next step uses to extrapolate OP to its sample instants (Ts > 0). All or nothing.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> FmiResult<()> {
+        let call = Call::SetRealInputDerivatives;
+        self.require(call)?;
+        Self::lengths_match(call, vrs.len(), values.len())?;
+        Self::lengths_match(call, vrs.len(), orders.len())?;
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            if vr != vr::OP {
+                return error(format!(
+                    "{}: value reference {vr} is not OP (1), the only input",
+                    call.name()
+                ));
+            }
+            if order != 1 {
+                return error(format!(
+                    "{}: derivative order {order} of OP is not supported (only 1)",
+                    call.name()
+                ));
+            }
+            if !value.is_finite() {
+                return error(format!(
+                    "{}: dOP/dt = {value} is not a finite number",
+                    call.name()
+                ));
+            }
+        }
+        if let Some(&value) = values.last() {
+            self.op_slope = value;
         }
         Ok(())
     }
@@ -322,6 +381,7 @@ impl Slave {
                 vr::MV => self.output().mv,
                 vr::FS => self.fs,
                 vr::FD => self.fd,
+                vr::TS => self.ts,
                 _ => f64::NAN,
             };
         }
@@ -350,8 +410,16 @@ impl Slave {
         Ok(())
     }
 
-    /// Samples the OP that was set for `t`; from then on MV and stuck report that sample.
-    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult<StepReport> {
+    /// The step (t, t + h]. With Ts = 0 it samples the OP that was set for `t`; with Ts > 0 it
+    /// takes the samples at the multiples of Ts in (t, t + h], OP held at its value for `t` or
+    /// extrapolated with the input derivative. From then on MV and stuck report the last sample.
+    /// `on_event` hears of break-aways, sticking and skipped fixed-point samples.
+    pub fn do_step(
+        &mut self,
+        t: f64,
+        h: f64,
+        mut on_event: impl FnMut(StepEvent),
+    ) -> FmiResult<()> {
         self.require(Call::DoStep)?;
         if !(h.is_finite() && h > 0.0) {
             return error(format!(
@@ -378,17 +446,57 @@ impl Slave {
                 self.op
             ));
         }
+        let (op, slope, ts) = (self.op, self.op_slope, self.ts);
+        let samples = if ts > 0.0 { samples_in(t, h, ts) } else { 0..1 };
+        if slope != 0.0 && ts > 0.0 {
+            if !(op + slope * h).is_finite() {
+                return error(format!(
+                    "fmi2DoStep: OP = {op} extrapolated with dOP/dt = {slope} over h = {h} is \
+                     not finite"
+                ));
+            }
+            if samples.end - samples.start > MAX_VARYING_SAMPLES_PER_STEP {
+                return error(format!(
+                    "fmi2DoStep: h = {h} holds {} samples of Ts = {ts} with OP varying, more \
+                     than {MAX_VARYING_SAMPLES_PER_STEP}; split the step",
+                    samples.end - samples.start
+                ));
+            }
+        }
         let Some(running) = self.running.as_mut() else {
             return error("fmi2DoStep: the valve was not initialised");
         };
-        let before = running.valve.output();
-        let after = running.valve.sample(&running.friction, self.op);
+        let end = samples.end;
+        for n in samples {
+            let (time, u) = if ts > 0.0 {
+                let instant = n as f64 * ts;
+                (instant, op + slope * (instant - t))
+            } else {
+                (t, op)
+            };
+            let held = ts > 0.0 && slope == 0.0;
+            let previous = held.then(|| running.valve.clone());
+            let before = running.valve.output();
+            let after = running.valve.sample(&running.friction, u);
+            if before.stuck != after.stuck {
+                on_event(StepEvent::Changed {
+                    time,
+                    before,
+                    after,
+                });
+            }
+            // The same input into the same state gives the same state: nothing more to do.
+            if previous.as_ref() == Some(&running.valve) && n + 1 < end {
+                on_event(StepEvent::FixedPoint {
+                    time,
+                    skipped: end - n - 1,
+                });
+                break;
+            }
+        }
         self.time = t + h;
-        Ok(StepReport {
-            time: t,
-            before,
-            after,
-        })
+        self.op_slope = 0.0;
+        Ok(())
     }
 
     /// Copies everything an FMU state must hold.
@@ -426,7 +534,7 @@ mod tests {
         let mut slave = initialised(120.0);
         assert_eq!(mv(&slave), 100.0);
         slave.set_reals(&[vr::OP], &[50.0]).unwrap();
-        slave.do_step(0.0, 0.01).unwrap();
+        slave.do_step(0.0, 0.01, |_| {}).unwrap();
         // 100 -> 50 is a pent-up 50 > fs = 32.22: slips to 50 + fd.
         assert!((mv(&slave) - (50.0 + DEFAULT_FD)).abs() < 1e-12);
         assert!((slave.time() - 0.01).abs() < 1e-15);
@@ -446,15 +554,15 @@ mod tests {
             slave.set_reals(&[vr::OP, vr::FS], &[5.0, 1.0]).is_err(),
             "all or nothing"
         );
-        assert!(slave.do_step(0.0, 0.0).is_err());
-        assert!(slave.do_step(0.0, f64::NAN).is_err());
-        assert!(slave.do_step(1.0, 0.01).is_err(), "wrong time");
+        assert!(slave.do_step(0.0, 0.0, |_| {}).is_err());
+        assert!(slave.do_step(0.0, f64::NAN, |_| {}).is_err());
+        assert!(slave.do_step(1.0, 0.01, |_| {}).is_err(), "wrong time");
         assert!(slave.exit_initialization_mode().is_err(), "out of sequence");
         assert_eq!(slave, before);
         slave.set_reals(&[vr::OP], &[f64::NAN]).unwrap();
         // NaN != NaN, so compare the printed state.
         let with_nan = format!("{slave:?}");
-        let message = slave.do_step(0.0, 0.01).unwrap_err().0;
+        let message = slave.do_step(0.0, 0.01, |_| {}).unwrap_err().0;
         assert!(message.contains("OP = NaN"), "{message}");
         assert_eq!(format!("{slave:?}"), with_nan);
     }
@@ -480,8 +588,8 @@ mod tests {
         slave.setup_experiment(0.0, Some(0.02)).unwrap();
         slave.enter_initialization_mode().unwrap();
         slave.exit_initialization_mode().unwrap();
-        slave.do_step(0.0, 0.01).unwrap();
-        slave.do_step(0.01, 0.01).unwrap();
-        assert!(slave.do_step(0.02, 0.01).is_err());
+        slave.do_step(0.0, 0.01, |_| {}).unwrap();
+        slave.do_step(0.01, 0.01, |_| {}).unwrap();
+        assert!(slave.do_step(0.02, 0.01, |_| {}).is_err());
     }
 }

@@ -14,6 +14,7 @@ pub mod vr {
     pub const FS: u32 = 4;
     pub const FD: u32 = 5;
     pub const MODEL: u32 = 6;
+    pub const TS: u32 = 7;
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,11 +88,14 @@ impl Variable {
 }
 
 pub const PERCENT: &str = "%";
+pub const SECOND: &str = "s";
 
 pub const DEFAULT_FS: f64 = 32.22;
 pub const DEFAULT_FD: f64 = 26.72;
 pub const DEFAULT_MODEL: i32 = 1;
 pub const DEFAULT_OP: f64 = 0.0;
+/// 0: one sample per communication step.
+pub const DEFAULT_TS: f64 = 0.0;
 
 /// In `<ModelVariables>` order; `index` in `<ModelStructure>` is the 1-based position here.
 pub const VARIABLES: &[Variable] = &[
@@ -174,7 +178,31 @@ pub const VARIABLES: &[Variable] = &[
         max: Some(5.0),
         initial_depends_on: &[],
     },
+    Variable {
+        name: "Ts",
+        vr: vr::TS,
+        var_type: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        description: "Sample period: 0 samples OP once per communication step (at its start); Ts > 0 samples at the multiples of Ts, OP held or extrapolated with its input derivative, so MV does not depend on the master's step",
+        unit: Some(SECOND),
+        start: Some(Start::Real(DEFAULT_TS)),
+        min: Some(0.0),
+        max: None,
+        initial_depends_on: &[],
+    },
 ];
+
+/// The units the table uses, each once, in order of first use.
+pub fn units() -> Vec<&'static str> {
+    let mut units: Vec<&'static str> = Vec::new();
+    for unit in VARIABLES.iter().filter_map(|v| v.unit) {
+        if !units.contains(&unit) {
+            units.push(unit);
+        }
+    }
+    units
+}
 
 /// The variable with this value reference and type, if any.
 pub fn find(vr: u32, var_type: VarType) -> Option<&'static Variable> {

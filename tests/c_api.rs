@@ -544,3 +544,47 @@ fn unsupported_functions_say_so() {
     assert!(valve.logged("fmi2CancelStep"));
     restore_and_free(&valve, saved);
 }
+
+#[test]
+fn input_derivatives_and_sample_period_through_the_c_api() {
+    let fmu = load();
+    let name = "derivatives";
+    let valve = Instance::initialising(&fmu, name);
+    assert_eq!(
+        valve.set_reals(&[FS, FD, TS, OP], &[3.0, 1.0, 0.01, 10.0]),
+        OK
+    );
+    let (vr, slope) = (OP, 30.0);
+    // SAFETY: a live instance; arrays of the lengths given, or NULL.
+    unsafe {
+        assert_eq!(fmu.fmi2ExitInitializationMode(valve.c), OK);
+        assert_eq!(fmu.fmi2SetDebugLogging(valve.c, 1, 0, ptr::null()), OK);
+        let saved = save(&valve);
+        assert_eq!(
+            fmu.fmi2SetRealInputDerivatives(valve.c, ptr::null(), 1, ptr::null(), ptr::null()),
+            ERROR
+        );
+        assert!(valve.logged("NULL"));
+        restore_and_free(&valve, saved);
+        let saved = save(&valve);
+        assert_eq!(
+            fmu.fmi2SetRealInputDerivatives(valve.c, &vr, 1, &2, &slope),
+            ERROR
+        );
+        assert!(valve.logged("order 2"));
+        restore_and_free(&valve, saved);
+        assert_eq!(
+            fmu.fmi2SetRealInputDerivatives(valve.c, &vr, 1, &1, &slope),
+            OK
+        );
+        // OP = 10 + 30 t over (0, 1]: breaks away at 0.11 s, ends fd = 1 behind 40.
+        assert_eq!(fmu.fmi2DoStep(valve.c, 0.0, 1.0, 1), OK);
+    }
+    assert!((valve.mv() - 39.0).abs() < 1e-9, "MV = {}", valve.mv());
+    // Held at 40 for an hour: sticks, then the rest of the hour is a fixed point.
+    assert_eq!(valve.set_reals(&[OP], &[40.0]), OK);
+    // SAFETY: a live instance.
+    assert_eq!(unsafe { fmu.fmi2DoStep(valve.c, 1.0, 3600.0, 1) }, OK);
+    assert!((valve.mv() - 39.0).abs() < 1e-9);
+    assert!(valve.logged("skipped"), "{:?}", messages_of(name));
+}

@@ -14,15 +14,20 @@ from .suite import STEP
 VR_OP, VR_MV, VR_FS, VR_FD, VR_MODEL = 1, 2, 4, 5, 6
 
 
-def fmpy_steps(ops, fs, fd, model, fmu=FMU):
+def fmpy_slave(fmu=FMU, name="valve"):
+    """An instantiated fmpy FMU2Slave of the packaged FMU; the caller frees it."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
     md = read_model_description(str(fmu))
-    unzipped = extract(str(fmu))
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="valve")
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     slave.instantiate()
+    return slave
+
+
+def fmpy_steps(ops, fs, fd, model, fmu=FMU):
+    slave = fmpy_slave(fmu)
     try:
         slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()

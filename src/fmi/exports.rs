@@ -13,7 +13,7 @@ use fmi_sys::fmi2::{
 use super::component::{Component, SavedState, guard, slice, slice_mut};
 use super::logger::Logger;
 use crate::saved_state;
-use crate::slave::Slave;
+use crate::slave::{Slave, StepEvent};
 use crate::state_machine::Call;
 use crate::variables::{self, FMI_VERSION};
 
@@ -553,14 +553,23 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
     let call = Call::SetRealInputDerivatives;
     guard(c, call, |component| {
-        unsupported(component, call, "canInterpolateInputs is false")
+        // SAFETY: the master passes arrays of nvr elements.
+        let (Some(vrs), Some(orders), Some(values)) = (
+            unsafe { slice(vr, nvr) },
+            unsafe { slice(order, nvr) },
+            unsafe { slice(value, nvr) },
+        ) else {
+            return null_argument(component, call, "vr, order or value");
+        };
+        let result = component.slave.set_input_derivatives(vrs, orders, values);
+        component.status(result)
     })
 }
 
@@ -590,29 +599,40 @@ pub unsafe extern "C" fn fmi2DoStep(
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     guard(c, Call::DoStep, |component| {
-        match component
-            .slave
-            .do_step(current_communication_point, communication_step_size)
-        {
-            Ok(report) => {
-                if report.before.stuck != report.after.stuck
-                    && component.logger.is_enabled(super::logger::EVENTS)
-                {
-                    let what = if report.after.stuck {
-                        "sticks"
-                    } else {
-                        "breaks away"
-                    };
-                    component.logger.event(&format!(
-                        "t = {}: the valve {what}: MV {} -> {} %",
-                        report.time, report.before.mv, report.after.mv
-                    ));
+        let logger = &component.logger;
+        let log_events = logger.is_enabled(super::logger::EVENTS);
+        let result = component.slave.do_step(
+            current_communication_point,
+            communication_step_size,
+            |event| {
+                if log_events {
+                    logger.event(&describe(event));
                 }
-                fmi2Status_fmi2OK
-            }
-            Err(e) => component.status(Err(e)),
-        }
+            },
+        );
+        component.status(result)
     })
+}
+
+/// A step event as a log line.
+fn describe(event: StepEvent) -> String {
+    match event {
+        StepEvent::Changed {
+            time,
+            before,
+            after,
+        } => {
+            let what = if after.stuck { "sticks" } else { "breaks away" };
+            format!(
+                "t = {time}: the valve {what}: MV {} -> {} %",
+                before.mv, after.mv
+            )
+        }
+        StepEvent::FixedPoint { time, skipped } => format!(
+            "t = {time}: OP is held and the valve at rest, so the {skipped} samples left in \
+             this step change nothing: skipped"
+        ),
+    }
 }
 
 /// # Safety

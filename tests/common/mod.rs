@@ -23,6 +23,7 @@ pub const STUCK: u32 = 3;
 pub const FS: u32 = 4;
 pub const FD: u32 = 5;
 pub const MODEL: u32 = 6;
+pub const TS: u32 = 7;
 
 /// The cdylib cargo built next to this test binary (target/<profile>/).
 pub fn library_path() -> PathBuf {

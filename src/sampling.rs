@@ -1,0 +1,76 @@
+//! Sample instants of the sampled-data valve. With a sample period Ts > 0 the valve samples OP
+//! at the instants n·Ts; a communication step (t, t + h] holds those that fall inside it, so
+//! the result does not depend on how the master cuts time into steps.
+
+use std::ops::Range;
+
+/// How close to an instant counts as on it: the FMU's own time tolerance, but never more than a
+/// small part of Ts (a master's t drifts by rounding as it adds up its steps).
+fn tolerance(t: f64, ts: f64) -> f64 {
+    (1e-9 * t.abs().max(1.0)).min(1e-3 * ts)
+}
+
+/// The largest n with n·Ts <= t (within the tolerance).
+fn last_at_or_before(t: f64, ts: f64) -> i64 {
+    let limit = t + tolerance(t, ts);
+    // The float quotient can be off by one either way; settle it against the instants.
+    let mut n = (limit / ts).floor() as i64;
+    while (n as f64) * ts > limit {
+        n -= 1;
+    }
+    while ((n + 1) as f64) * ts <= limit {
+        n += 1;
+    }
+    n
+}
+
+/// The sample indices n with t < n·Ts <= t + h.
+pub fn samples_in(t: f64, h: f64, ts: f64) -> Range<i64> {
+    let first = last_at_or_before(t, ts) + 1;
+    let last = last_at_or_before(t + h, ts);
+    first..(last + 1).max(first)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_step_holds_the_instants_after_its_start_up_to_its_end() {
+        assert_eq!(samples_in(0.0, 0.01, 0.01), 1..2);
+        assert_eq!(samples_in(0.0, 0.1, 0.01), 1..11);
+        assert_eq!(
+            samples_in(0.0, 0.005, 0.01),
+            1..1,
+            "no instant in (0, 0.005]"
+        );
+        assert_eq!(samples_in(0.005, 0.005, 0.01), 1..2);
+        assert_eq!(
+            samples_in(0.0, 0.025, 0.01),
+            1..3,
+            "a step that is not a multiple"
+        );
+        assert_eq!(samples_in(0.025, 0.01, 0.01), 3..4);
+    }
+
+    #[test]
+    fn rounding_in_the_masters_time_does_not_move_an_instant() {
+        // 0.1 added up ten times is 0.9999999999999999, 0.3 / 0.1 is 2.9999999999999996.
+        let t: f64 = (0..10).map(|_| 0.1).sum();
+        assert_eq!(samples_in(t, 0.1, 0.1), 11..12);
+        assert_eq!(samples_in(0.0, 0.3, 0.1), 1..4);
+        assert_eq!(samples_in(0.3, 0.1, 0.1), 4..5);
+        let mut t = 0.0;
+        let mut taken = 0;
+        for _ in 0..1000 {
+            taken += samples_in(t, 0.001, 0.01).count();
+            t += 0.001;
+        }
+        assert_eq!(taken, 100, "one sample every ten steps of a thousandth");
+    }
+
+    #[test]
+    fn an_hour_is_counted_not_walked() {
+        assert_eq!(samples_in(0.0, 3600.0, 0.01).count(), 360_000);
+    }
+}

@@ -18,6 +18,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import closed_loop  # noqa: E402
 from isa import reference, suite  # noqa: E402
 from isa.simulate import ROOT, run, sampled_inputs  # noqa: E402
 
@@ -199,7 +200,13 @@ The Fig. 5 reversal (Li 2015: fs = 30, fd = 15, OP ramps to 40 and drops to 0 at
 scored the same way: a physical valve holds where it stopped."""
 
 
-def write_pages(table, time_pngs, phase_pngs):
+LOOP_TEXT = ("A PI flow controller, the FMU (revised model, in fmpy) and a first-order-plus-"
+             "dead-time process in one loop (python/closed_loop.py). Stiction turns the set-point "
+             "step into a stick-slip limit cycle with the nominal and rough valves; the ideal valve "
+             "settles. The stick-slip estimate is T = 2 S Ti / (Kc a), a the PV amplitude.")
+
+
+def write_pages(table, time_pngs, phase_pngs, loop_table):
     md = ["# StictionValve ISA report", "", INTRO, "", "## ISA pass table", "",
           compact_markdown_table(table), "",
           "v, n, r: vendor, nominal and rough valve. Worst deviation of each failing case:", "",
@@ -207,6 +214,8 @@ def write_pages(table, time_pngs, phase_pngs):
     md += [f"![{name}]({name})" for name in time_pngs]
     md += ["", "## OP-MV phase plots", ""]
     md += [f"![{name}]({name})" for name in phase_pngs]
+    md += ["", "## Closed loop: the limit cycle stiction causes", "", LOOP_TEXT, "",
+           loop_table, "", "![closed loop](closed_loop.png)"]
     md += ["", "CSV traces (time, OP, MV, expected MV) for every case and model: `traces/`.", ""]
     (OUT / "report.md").write_text("\n".join(md))
 
@@ -220,8 +229,20 @@ td.pass{background:#d7f5d7}td.fail{background:#f8d0d0}img{max-width:100%;border:
     body += [f"<img src='{n}' alt='{n}'>" for n in time_pngs]
     body.append("<h2>OP-MV phase plots</h2>")
     body += [f"<img src='{n}' alt='{n}'>" for n in phase_pngs]
+    body += ["<h2>Closed loop: the limit cycle stiction causes</h2>",
+             f"<p>{html.escape(LOOP_TEXT)}</p>", markdown_to_html(loop_table),
+             "<img src='closed_loop.png' alt='closed loop'>"]
     body.append("<p>CSV traces (time, OP, MV, expected MV) for every case and model: <code>traces/</code>.</p></body></html>")
     (OUT / "index.html").write_text("\n".join(body))
+
+
+def markdown_to_html(table):
+    """A plain Markdown table (header, rule, rows) as an HTML table."""
+    lines = [line.strip().strip("|").split("|") for line in table.splitlines()]
+    head = "".join(f"<th>{html.escape(c.strip())}</th>" for c in lines[0])
+    rows = ["<tr>" + "".join(f"<td>{html.escape(c.strip())}</td>" for c in row) + "</tr>"
+            for row in lines[2:]]
+    return f"<table><tr>{head}</tr>{''.join(rows)}</table>"
 
 
 def main():
@@ -232,7 +253,9 @@ def main():
     tests = list(suite.TESTS) + ["reversal"]
     time_pngs = [time_figure(traces, test) for test in tests]
     phase_pngs = [phase_figure(traces, test) for test in tests]
-    write_pages(table, time_pngs, phase_pngs)
+    loop_rows = closed_loop.results()
+    closed_loop.figure(loop_rows, OUT / "closed_loop.png")
+    write_pages(table, time_pngs, phase_pngs, closed_loop.markdown(loop_rows))
     print(compact_markdown_table(table))
 
 

@@ -13,29 +13,37 @@ def clamp(v):
     return min(max(v, 0.0), 100.0)
 
 
-def revised(ops, fs, fd):
-    u_prev = clamp(ops[0])
-    x, cum_u, d_prev, slipping = u_prev, 0.0, 0, False
-    out = [x]
-    for op in ops[1:]:
+class RevisedValve:
+    """The revised model one sample at a time (for closed loops); `revised` runs it over a list."""
+
+    def __init__(self, op0, fs, fd):
+        self.fs, self.fd = fs, fd
+        self.u_prev = clamp(op0)
+        self.x, self.cum_u, self.d_prev, self.slipping = self.u_prev, 0.0, 0, False
+
+    def sample(self, op):
         u = clamp(op)
-        du = u - u_prev
+        du = u - self.u_prev
         d = sgn(du)
-        cum_u += du
-        if slipping and d * d_prev > 0:
-            x = u - d * fd
-            cum_u = d * fd
-        elif abs(cum_u) > fs:
-            s = sgn(cum_u)
-            x = u - s * fd
-            cum_u = s * fd
-            slipping = True
+        self.cum_u += du
+        if self.slipping and d * self.d_prev > 0:
+            self.x = u - d * self.fd
+            self.cum_u = d * self.fd
+        elif abs(self.cum_u) > self.fs:
+            s = sgn(self.cum_u)
+            self.x = u - s * self.fd
+            self.cum_u = s * self.fd
+            self.slipping = True
         else:
-            slipping = False
-        x = clamp(x)
-        u_prev, d_prev = u, d
-        out.append(x)
-    return out
+            self.slipping = False
+        self.x = clamp(self.x)
+        self.u_prev, self.d_prev = u, d
+        return self.x
+
+
+def revised(ops, fs, fd):
+    valve = RevisedValve(ops[0], fs, fd)
+    return [valve.x] + [valve.sample(op) for op in ops[1:]]
 
 
 def two_layer(ops, fs, fd):

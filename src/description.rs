@@ -239,7 +239,7 @@ pub fn model_description_xml() -> Result<String, quick_xml::SeError> {
     let description = ModelDescription {
         fmi_version: FMI_VERSION,
         model_name: MODEL_NAME,
-        guid: variables::guid(),
+        guid: variables::guid().to_string(),
         description: "A sticky control valve: OP (controller output) in, MV (stem position) out, \
                       with the revised binary-tree stiction model (Li et al. 2015) or an older \
                       published model",

@@ -18,7 +18,8 @@ const MAGIC: &[u8; 8] = b"SVSTATE\0";
 pub const FORMAT_VERSION: u16 = 2;
 
 fn interface_digest() -> u128 {
-    fnv1a_128(variables::guid().as_bytes())
+    static DIGEST: std::sync::OnceLock<u128> = std::sync::OnceLock::new();
+    *DIGEST.get_or_init(|| fnv1a_128(variables::guid().as_bytes()))
 }
 
 fn check(bytes: &[u8]) -> u64 {

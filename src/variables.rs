@@ -206,9 +206,12 @@ pub fn units() -> Vec<&'static str> {
 
 /// The variable with this value reference and type, if any.
 pub fn find(vr: u32, var_type: VarType) -> Option<&'static Variable> {
+    // Value references are 1, 2, ... in table order (a test checks), so this is a lookup:
+    // masters call it for every value they set or get.
+    let index = usize::try_from(vr).ok()?.checked_sub(1)?;
     VARIABLES
-        .iter()
-        .find(|v| v.vr == vr && v.var_type == var_type)
+        .get(index)
+        .filter(|v| v.vr == vr && v.var_type == var_type)
 }
 
 /// The 1-based `<ModelVariables>` index of a value reference.
@@ -228,8 +231,13 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 /// The GUID: a digest of everything a master depends on (identity, variables, categories), so
-/// it changes exactly when the interface does.
-pub fn guid() -> String {
+/// it changes exactly when the interface does. Computed once: fmi2Instantiate compares with it.
+pub fn guid() -> &'static str {
+    static GUID: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    GUID.get_or_init(compute_guid)
+}
+
+fn compute_guid() -> String {
     let mut text = format!("{FMI_VERSION}|{MODEL_NAME}|{MODEL_IDENTIFIER}");
     for v in VARIABLES {
         text.push_str(&format!(
@@ -281,6 +289,13 @@ mod tests {
                 assert_ne!(a.vr, b.vr, "{} and {}", a.name, b.name);
                 assert_ne!(a.name, b.name);
             }
+        }
+    }
+
+    #[test]
+    fn value_references_count_from_one_in_table_order() {
+        for (i, v) in VARIABLES.iter().enumerate() {
+            assert_eq!(v.vr as usize, i + 1, "{}", v.name);
         }
     }
 

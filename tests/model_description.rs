@@ -77,7 +77,7 @@ fn variables_match_the_table() {
     let els = elements(&xml);
     let root = all(&els, "fmiModelDescription");
     assert_eq!(root.len(), 1);
-    assert_eq!(root[0].get("guid"), Some(variables::guid().as_str()));
+    assert_eq!(root[0].get("guid"), Some(variables::guid()));
     assert_eq!(root[0].get("fmiVersion"), Some("2.0"));
     assert_eq!(root[0].get("modelName"), Some("StictionValve"));
     let cs = all(&els, "fmiModelDescription/CoSimulation");

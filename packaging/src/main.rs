@@ -64,7 +64,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     zip.write_all(&library)?;
     let points = phase_loop::nominal_loop();
     zip.start_file("documentation/index.html", options)?;
-    zip.write_all(documentation::index_html(&points, &guid()).as_bytes())?;
+    zip.write_all(documentation::index_html(&points, guid()).as_bytes())?;
     zip.start_file("model.png", options)?;
     zip.write_all(&icon::model_png(&points)?)?;
     zip.finish()?;

@@ -262,29 +262,72 @@ macro_rules! get_set {
     };
 }
 
-get_set!(
+/// The same for types the slave uses as they are in C (Real, Integer): no copy, no allocation,
+/// since these are the calls a master makes every step.
+macro_rules! get_set_direct {
+    ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
+     $slave_get:ident, $slave_set:ident) => {
+        /// # Safety
+        /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $get(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *mut $c_type,
+        ) -> fmi2Status {
+            guard(c, $get_call, |component| {
+                // SAFETY: the master passes arrays of nvr elements.
+                let (Some(vrs), Some(out)) =
+                    (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
+                else {
+                    return null_argument(component, $get_call, "vr or value");
+                };
+                let result = component.slave.$slave_get(vrs, out);
+                component.status(result)
+            })
+        }
+
+        /// # Safety
+        /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $set(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $c_type,
+        ) -> fmi2Status {
+            guard(c, $set_call, |component| {
+                // SAFETY: the master passes arrays of nvr elements.
+                let (Some(vrs), Some(input)) =
+                    (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
+                else {
+                    return null_argument(component, $set_call, "vr or value");
+                };
+                let result = component.slave.$slave_set(vrs, input);
+                component.status(result)
+            })
+        }
+    };
+}
+
+get_set_direct!(
     fmi2GetReal,
     fmi2SetReal,
     fmi2Real,
     Call::GetReal,
     Call::SetReal,
     get_reals,
-    set_reals,
-    |v: f64| v,
-    |v: f64| v,
-    0.0
+    set_reals
 );
-get_set!(
+get_set_direct!(
     fmi2GetInteger,
     fmi2SetInteger,
     fmi2Integer,
     Call::GetInteger,
     Call::SetInteger,
     get_integers,
-    set_integers,
-    |v: i32| v,
-    |v: i32| v,
-    0
+    set_integers
 );
 get_set!(
     fmi2GetBoolean,
@@ -600,7 +643,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 ) -> fmi2Status {
     guard(c, Call::DoStep, |component| {
         let logger = &component.logger;
-        let log_events = logger.is_enabled(super::logger::EVENTS);
+        let log_events = logger.events_enabled();
         let result = component.slave.do_step(
             current_communication_point,
             communication_step_size,

@@ -10,6 +10,9 @@ use fmi_sys::fmi2::{
 use crate::variables::LOG_CATEGORIES;
 
 pub const EVENTS: &str = "logEvents";
+/// EVENTS' place in [`LOG_CATEGORIES`], so that the per-step check compares no strings.
+const EVENTS_INDEX: usize = 0;
+const _: () = assert!(LOG_CATEGORIES[EVENTS_INDEX].0.len() == EVENTS.len());
 pub const ERROR: &str = "logStatusError";
 pub const FATAL: &str = "logStatusFatal";
 
@@ -50,6 +53,11 @@ impl Logger {
             instance_name: c_string(instance_name),
             enabled,
         }
+    }
+
+    /// Whether step events are logged: asked on every fmi2DoStep, so by index.
+    pub fn events_enabled(&self) -> bool {
+        self.callback.is_some() && self.enabled[EVENTS_INDEX]
     }
 
     pub fn is_enabled(&self, category: &str) -> bool {
@@ -106,5 +114,15 @@ impl Logger {
 
     pub fn fatal(&self, message: &str) {
         self.log(fmi2Status_fmi2Fatal, FATAL, message);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn events_index_names_the_events_category() {
+        assert_eq!(category_index(EVENTS), Some(EVENTS_INDEX));
     }
 }

@@ -1,0 +1,59 @@
+"""Collects the benchmark figures (criterion estimates, the instance harness, the fmpy run)
+into target/bench/summary.md, the table the README shows.
+
+    bash scripts/bench.sh   # runs everything, then this
+"""
+
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+CRITERION = ROOT / "target" / "criterion"
+OUT = ROOT / "target" / "bench"
+
+
+def mean_ns(group, bench):
+    estimates = json.loads((CRITERION / group / bench / "new" / "estimates.json").read_text())
+    return estimates["mean"]["point_estimate"]
+
+
+def main():
+    floor = mean_ns("sample", "floor")
+    fmu = mean_ns("sample", "fmu_c_api")
+    calls = {name: mean_ns("call", name) for name in ("fmi2SetReal", "fmi2DoStep", "fmi2GetReal")}
+    held = mean_ns("hour_at_ts_0.01", "op_held")
+    varying = mean_ns("hour_at_ts_0.01", "op_varying")
+    instances = json.loads((OUT / "instances.json").read_text())
+    fmpy = json.loads((OUT / "fmpy.json").read_text())
+    rows = [
+        ("one sample through the C API (fmi2SetReal + fmi2DoStep + fmi2GetReal)",
+         f"{fmu:.1f} ns", f"{fmu / floor:.2f}x the floor"),
+        ("the same loop on a minimal revised model (the floor)", f"{floor:.1f} ns", "1x"),
+        *((f"`{name}` alone", f"{ns:.1f} ns", "") for name, ns in calls.items()),
+        ("an hour at Ts = 0.01 s in one fmi2DoStep, OP held (fixed point)",
+         f"{held / 1e3:.2f} µs", "instantiate and initialise included"),
+        ("an hour at Ts = 0.01 s in one fmi2DoStep, OP varying (input derivative)",
+         f"{varying / 1e6:.2f} ms", f"{varying / 360_000:.1f} ns per sample, 360,000 samples"),
+        ("heap memory of one initialised instance",
+         f"{instances['heap_bytes_per_instance']:.0f} bytes",
+         f"mallinfo2 over {instances['instances']:,} live instances"),
+        ("instantiate and free 10,000 instances",
+         f"{instances['instantiate_and_free_seconds'] * 1e3:.2f} ms",
+         f"{instances['per_instance_microseconds']:.3f} µs each"),
+        (f"fmpy `simulate_fmu`, the 15 ISA cases ({fmpy['samples']:,} steps), StictionValve",
+         f"{fmpy['rust_seconds']:.2f} s", "best of 3"),
+        ("the same with the revised model as a pythonfmu FMU",
+         f"{fmpy['pythonfmu_seconds']:.2f} s",
+         f"{fmpy['pythonfmu_over_rust']:.2f}x StictionValve; same MV: {fmpy['same_mv']}"),
+    ]
+    lines = ["| what | figure | note |", "|---|---|---|"]
+    lines += [f"| {what} | {figure} | {note} |" for what, figure, note in rows]
+    table = "\n".join(lines)
+    OUT.mkdir(parents=True, exist_ok=True)
+    (OUT / "summary.md").write_text(table + "\n")
+    print(table)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

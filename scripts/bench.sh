@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Speed and memory, measured (not asserted): criterion benches of the C API against a minimal
+# model and of hour-long steps, the instance harness (memory, 10,000 instantiate/free), and
+# fmpy on the ISA suite beside a pythonfmu FMU. Writes target/bench/summary.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+# The benches load target/release/libstiction_valve.so, which `cargo bench` does not rebuild.
+cargo build --release
+cargo run --release -p packaging
+mkdir -p target/bench
+cargo bench --bench c_api
+cargo bench --bench instances | tail -1 > target/bench/instances.json
+.venv/bin/python python/bench/fmpy_isa.py
+.venv/bin/python python/bench/summary.py

@@ -107,8 +107,12 @@ td,th{{border:1px solid #bbb;padding:4px 8px;vertical-align:top}}</style></head>
 <p>A sticky control valve as an FMI 2.0 Co-Simulation block. Put it between a controller and a \
 process: the controller output <code>OP</code> goes in, the stem position <code>MV</code> comes \
 out, lagging, sticking and jumping as a valve with stiction does.</p>\n\
-<p><b>Timing.</b> One sample per communication step: <code>fmi2DoStep(t, h)</code> samples the OP \
-set for time t, and from then on MV and <code>stuck</code> report that sample. MV has no direct \
+<p><b>Timing.</b> With <code>Ts</code> = 0 (the default), one sample per communication step: \
+<code>fmi2DoStep(t, h)</code> samples the OP set for time t, and from then on MV and \
+<code>stuck</code> report that sample. With <code>Ts</code> &gt; 0 the step takes the samples at \
+the multiples of Ts in (t, t + h], OP held or extrapolated with the derivative given by \
+<code>fmi2SetRealInputDerivatives</code> (order 1), so MV does not depend on the master's \
+step. MV has no direct \
 feedthrough from OP, so a loop through the valve is never algebraic. After initialisation the \
 valve rests at the initial OP (MV = clamp(OP, 0, 100), stuck).</p>\n\
 <p><b>Parameters.</b> fs is the static friction band, fd the dynamic band: with the stickband \

@@ -24,11 +24,23 @@ fn last_at_or_before(t: f64, ts: f64) -> i64 {
     n
 }
 
-/// The sample indices n with t < n·Ts <= t + h.
-pub fn samples_in(t: f64, h: f64, ts: f64) -> Range<i64> {
+/// Sample indices beyond this are not exact in a float (2^52), so instants would blur.
+pub const MAX_SAMPLE_INDEX: f64 = 4_503_599_627_370_496.0;
+
+/// The sample indices n with t < n·Ts <= t + h; `None` when t or t + h lies more than
+/// [`MAX_SAMPLE_INDEX`] sample periods from 0.
+pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
+    let end = t + h;
+    if !(t / ts).is_finite()
+        || !(end / ts).is_finite()
+        || (t / ts).abs() > MAX_SAMPLE_INDEX
+        || (end / ts).abs() > MAX_SAMPLE_INDEX
+    {
+        return None;
+    }
     let first = last_at_or_before(t, ts) + 1;
-    let last = last_at_or_before(t + h, ts);
-    first..(last + 1).max(first)
+    let last = last_at_or_before(end, ts);
+    Some(first..(last + 1).max(first))
 }
 
 #[cfg(test)]
@@ -37,33 +49,33 @@ mod tests {
 
     #[test]
     fn a_step_holds_the_instants_after_its_start_up_to_its_end() {
-        assert_eq!(samples_in(0.0, 0.01, 0.01), 1..2);
-        assert_eq!(samples_in(0.0, 0.1, 0.01), 1..11);
+        assert_eq!(samples_in(0.0, 0.01, 0.01), Some(1..2));
+        assert_eq!(samples_in(0.0, 0.1, 0.01), Some(1..11));
         assert_eq!(
             samples_in(0.0, 0.005, 0.01),
-            1..1,
+            Some(1..1),
             "no instant in (0, 0.005]"
         );
-        assert_eq!(samples_in(0.005, 0.005, 0.01), 1..2);
+        assert_eq!(samples_in(0.005, 0.005, 0.01), Some(1..2));
         assert_eq!(
             samples_in(0.0, 0.025, 0.01),
-            1..3,
+            Some(1..3),
             "a step that is not a multiple"
         );
-        assert_eq!(samples_in(0.025, 0.01, 0.01), 3..4);
+        assert_eq!(samples_in(0.025, 0.01, 0.01), Some(3..4));
     }
 
     #[test]
     fn rounding_in_the_masters_time_does_not_move_an_instant() {
         // 0.1 added up ten times is 0.9999999999999999, 0.3 / 0.1 is 2.9999999999999996.
         let t: f64 = (0..10).map(|_| 0.1).sum();
-        assert_eq!(samples_in(t, 0.1, 0.1), 11..12);
-        assert_eq!(samples_in(0.0, 0.3, 0.1), 1..4);
-        assert_eq!(samples_in(0.3, 0.1, 0.1), 4..5);
+        assert_eq!(samples_in(t, 0.1, 0.1), Some(11..12));
+        assert_eq!(samples_in(0.0, 0.3, 0.1), Some(1..4));
+        assert_eq!(samples_in(0.3, 0.1, 0.1), Some(4..5));
         let mut t = 0.0;
         let mut taken = 0;
         for _ in 0..1000 {
-            taken += samples_in(t, 0.001, 0.01).count();
+            taken += samples_in(t, 0.001, 0.01).map_or(0, Iterator::count);
             t += 0.001;
         }
         assert_eq!(taken, 100, "one sample every ten steps of a thousandth");
@@ -71,6 +83,17 @@ mod tests {
 
     #[test]
     fn an_hour_is_counted_not_walked() {
-        assert_eq!(samples_in(0.0, 3600.0, 0.01).count(), 360_000);
+        assert_eq!(
+            samples_in(0.0, 3600.0, 0.01).map(Iterator::count),
+            Some(360_000)
+        );
+    }
+
+    #[test]
+    fn instants_beyond_exact_floats_are_refused() {
+        assert_eq!(samples_in(0.0, 1e300, 1.0), None);
+        assert_eq!(samples_in(0.0, 1e20, 0.01), None);
+        assert_eq!(samples_in(-1e300, 1.0, 1.0), None);
+        assert!(samples_in(0.0, 1e12, 1.0).is_some());
     }
 }

@@ -454,7 +454,20 @@ impl Slave {
             ));
         }
         let (op, slope, ts) = (self.op, self.op_slope, self.ts);
-        let samples = if ts > 0.0 { samples_in(t, h, ts) } else { 0..1 };
+        let samples = if ts > 0.0 {
+            match samples_in(t, h, ts) {
+                Some(samples) => samples,
+                None => {
+                    return error(format!(
+                        "fmi2DoStep: the step ({t}, {}] lies too many sample periods Ts = {ts} \
+                         from 0 for exact sample instants",
+                        t + h
+                    ));
+                }
+            }
+        } else {
+            0..1
+        };
         if slope != 0.0 && ts > 0.0 {
             if !(op + slope * h).is_finite() {
                 return error(format!(

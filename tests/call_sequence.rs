@@ -48,8 +48,8 @@ fn fuzz(seed: u64, calls: usize) {
     let mut states: Vec<fmi2FMUstate> = Vec::new();
     let mut time = 0.0;
     for _ in 0..calls {
-        let vr = [1, 2, 3, 4, 5, 6, 0, 99][rng.below(8) as usize];
-        let status = match rng.below(16) {
+        let vr = [1, 2, 3, 4, 5, 6, 7, 0, 99][rng.below(9) as usize];
+        let status = match rng.below(17) {
             // SAFETY: every call gets a live instance and valid or NULL-with-zero arrays.
             0 => unsafe { fmu.fmi2SetupExperiment(valve.c, 0, 0.0, time, 0, 0.0) },
             1 => unsafe { fmu.fmi2EnterInitializationMode(valve.c) },
@@ -110,6 +110,10 @@ fn fuzz(seed: u64, calls: usize) {
                 };
                 assert!(s.is_null() || status == OK);
                 status
+            }
+            15 => {
+                let (order, slope) = (rng.below(3) as i32, rng.real());
+                unsafe { fmu.fmi2SetRealInputDerivatives(valve.c, &vr, 1, &order, &slope) }
             }
             _ => {
                 let on = rng.below(2) as i32;

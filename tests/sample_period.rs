@@ -178,3 +178,42 @@ fn bad_derivatives_and_periods_are_refused() {
         assert!(fresh.set_reals(&[vr::TS], &[bad]).is_err(), "Ts = {bad}");
     }
 }
+
+#[test]
+fn every_model_reaches_a_fixed_point_within_three_held_samples() {
+    // The skip for a held OP relies on it: a long step must not walk its samples.
+    for model in 1..=5 {
+        for (fs, fd) in [(3.0, 1.0), (3.0, 3.0), (3.0, -2.0), (0.0, 0.0)] {
+            for ops in [[10.0, 20.0, 20.5], [10.0, 4.0, 9.0], [10.0, 120.0, -5.0]] {
+                let mut slave = Slave::new();
+                slave.setup_experiment(0.0, None).unwrap();
+                slave.enter_initialization_mode().unwrap();
+                slave
+                    .set_reals(&[vr::FS, vr::FD, vr::TS, vr::OP], &[fs, fd, TS, ops[0]])
+                    .unwrap();
+                slave.set_integers(&[vr::MODEL], &[model]).unwrap();
+                slave.exit_initialization_mode().unwrap();
+                let mut t = 0.0;
+                for &op in &ops[1..] {
+                    slave.set_reals(&[vr::OP], &[op]).unwrap();
+                    slave.do_step(t, TS, |_| {}).unwrap();
+                    t += TS;
+                }
+                let mut skipped = None;
+                slave
+                    .do_step(t, 1000.0, |e| {
+                        if let StepEvent::FixedPoint { time, skipped: n } = e {
+                            skipped = Some((time, n));
+                        }
+                    })
+                    .unwrap();
+                let (time, n) = skipped.expect("a fixed point");
+                assert!(
+                    time <= t + 3.0 * TS + 1e-9,
+                    "model {model}, fs {fs}, fd {fd}, OP {ops:?}: fixed point only at {time}"
+                );
+                assert_eq!(n as f64, ((t + 1000.0 - time) / TS).round());
+            }
+        }
+    }
+}

@@ -49,6 +49,13 @@ unsafe extern "C" {
         n: usize,
         s: *mut fmi2FMUstate,
     ) -> fmi2Status;
+    fn fmi2SetRealInputDerivatives(
+        c: fmi2Component,
+        vr: *const u32,
+        n: usize,
+        order: *const i32,
+        v: *const fmi2Real,
+    ) -> fmi2Status;
     fn fmi2SetDebugLogging(
         c: fmi2Component,
         on: fmi2Boolean,
@@ -105,9 +112,9 @@ fuzz_target!(|data: &[u8]| {
     let mut time = 0.0;
     let mut valve_running = false;
     while !input.0.is_empty() {
-        let vr = [1u32, 2, 3, 4, 5, 6, 0, 99][usize::from(input.byte() % 8)];
+        let vr = [1u32, 2, 3, 4, 5, 6, 7, 99][usize::from(input.byte() % 8)];
         // SAFETY: every call gets the live instance and arrays of the length it is told.
-        let call = input.byte() % 14;
+        let call = input.byte() % 15;
         let status = unsafe {
             match call {
                 0 => {
@@ -161,6 +168,10 @@ fuzz_target!(|data: &[u8]| {
                         states.push(s);
                     }
                     status
+                }
+                13 => {
+                    let (order, slope) = (i32::from(input.byte() % 3), input.real());
+                    fmi2SetRealInputDerivatives(c, &vr, 1, &order, &slope)
                 }
                 _ => fmi2SetDebugLogging(c, i32::from(input.byte() % 2), 0, ptr::null()),
             }

@@ -231,11 +231,22 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 /// The GUID: a digest of everything a master depends on (identity, variables, categories), so
-/// it changes exactly when the interface does. Computed once: fmi2Instantiate compares with it.
+/// it changes exactly when the interface does. Computed once, since fmi2Instantiate compares
+/// with it, and kept in a fixed array: a heap block held by a static would be lost each time a
+/// master unloads the library.
 pub fn guid() -> &'static str {
-    static GUID: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    GUID.get_or_init(compute_guid)
+    static GUID: std::sync::OnceLock<[u8; GUID_LEN]> = std::sync::OnceLock::new();
+    let text = GUID.get_or_init(|| {
+        let mut bytes = [b'0'; GUID_LEN];
+        bytes.copy_from_slice(compute_guid().as_bytes());
+        bytes
+    });
+    // Braces, hex digits and dashes: always ASCII.
+    std::str::from_utf8(text).unwrap_or_default()
 }
+
+/// "{8-4-4-4-12}" hex digits.
+const GUID_LEN: usize = 38;
 
 fn compute_guid() -> String {
     let mut text = format!("{FMI_VERSION}|{MODEL_NAME}|{MODEL_IDENTIFIER}");

@@ -7,8 +7,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 missing=()
-ldconfig -p 2>/dev/null | grep -q 'libclang\(-[0-9.]*\)\?\.so' || missing+=(libclang-dev)
-ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12' || missing+=(libtbb12)
+# Read the cache once: `ldconfig -p | grep -q` fails under pipefail when grep stops early.
+libraries=$(ldconfig -p 2>/dev/null || true)
+grep -q 'libclang\(-[0-9.]*\)\?\.so' <<<"$libraries" || missing+=(libclang-dev)
+grep -q 'libtbb\.so\.12' <<<"$libraries" || missing+=(libtbb12)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]} (apt)"
   export DEBIAN_FRONTEND=noninteractive

@@ -1,6 +1,9 @@
 """The packaged FMU passes fmpy's validation and holds exactly what belongs in it."""
 
+import subprocess
+import sys
 import zipfile
+from pathlib import Path
 
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
@@ -35,3 +38,15 @@ def test_interface_is_as_specified(fmu):
     outputs = {u.variable.name: u.dependencies for u in md.outputs}
     assert outputs == {"MV": [], "stuck": []}, "no direct feedthrough from OP"
     assert md.defaultExperiment.stopTime == "10" and md.defaultExperiment.stepSize == "0.01"
+
+
+def test_fmutool_finds_it_compliant(fmu):
+    # A second checker beside fmpy: fmu-manipulation-toolbox's conformity and semantic checks.
+    fmutool = Path(sys.executable).parent / "fmutool"
+    result = subprocess.run([str(fmutool), "-input", str(fmu), "-check"],
+                            capture_output=True, text=True, check=True)
+    output = result.stdout + result.stderr
+    assert "compliant with FMI-2.0" in output, output
+    assert "No semantic error" in output, output
+    assert not [line for line in output.splitlines()
+                if line.startswith(("ERROR", "WARNING"))], output

@@ -55,6 +55,12 @@ pub fn to_bytes(slave: &Slave) -> Vec<u8> {
             }
         }
     }
+    frame(&body)
+}
+
+/// Puts a body between the header (magic, version, interface digest, length) and the check.
+/// Public for the fuzzer, which feeds framed arbitrary bodies to [`from_bytes`].
+pub fn frame(body: &[u8]) -> Vec<u8> {
     let mut bytes = Vec::with_capacity(body.len() + 38);
     bytes.extend(MAGIC);
     bytes.extend(FORMAT_VERSION.to_le_bytes());
@@ -156,6 +162,10 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
             reader.bytes.len()
         ));
     }
+    // Without its flag the stop time is written as 0: anything else is not this FMU's writing.
+    if !has_stop && stop.to_bits() != 0 {
+        return Err("a stop time is present though its flag says there is none".into());
+    }
     if !time.is_finite() || (has_stop && !stop.is_finite()) {
         return Err("the saved time is not finite".into());
     }
@@ -227,5 +237,17 @@ mod tests {
             assert!(from_bytes(&flipped).is_err(), "byte {i} flipped");
         }
         assert!(from_bytes(b"not a state at all, just some text").is_err());
+    }
+
+    #[test]
+    fn a_stop_time_without_its_flag_is_refused() {
+        // Found by the fuzzer: such bytes read back as a state that writes other bytes.
+        let bytes = to_bytes(&Slave::new());
+        let body_start = 8 + 2 + 16 + 4;
+        let stop_at = body_start + 1 + 4 + 6 * 8 + 1;
+        let mut body = bytes[body_start..bytes.len() - 8].to_vec();
+        body[stop_at - body_start..stop_at - body_start + 8].copy_from_slice(&1.0f64.to_le_bytes());
+        assert!(from_bytes(&frame(&body)).is_err());
+        assert_eq!(frame(&bytes[body_start..bytes.len() - 8]), bytes);
     }
 }

@@ -206,7 +206,18 @@ LOOP_TEXT = ("A PI flow controller, the FMU (revised model, in fmpy) and a first
              "settles. The stick-slip estimate is T = 2 S Ti / (Kc a), a the PV amplitude.")
 
 
+BENCH_SUMMARY = ROOT / "target" / "bench" / "summary.md"
+
+
+def bench_section():
+    """The benchmark table, when scripts/bench.sh has written one (the main job does not run it)."""
+    if not BENCH_SUMMARY.exists():
+        return None
+    return BENCH_SUMMARY.read_text().strip()
+
+
 def write_pages(table, time_pngs, phase_pngs, loop_table):
+    bench = bench_section()
     md = ["# StictionValve ISA report", "", INTRO, "", "## ISA pass table", "",
           compact_markdown_table(table), "",
           "v, n, r: vendor, nominal and rough valve. Worst deviation of each failing case:", "",
@@ -216,6 +227,8 @@ def write_pages(table, time_pngs, phase_pngs, loop_table):
     md += [f"![{name}]({name})" for name in phase_pngs]
     md += ["", "## Closed loop: the limit cycle stiction causes", "", LOOP_TEXT, "",
            loop_table, "", "![closed loop](closed_loop.png)"]
+    if bench:
+        md += ["", "## Speed and memory (from `scripts/bench.sh`)", "", bench]
     md += ["", "CSV traces (time, OP, MV, expected MV) for every case and model: `traces/`.", ""]
     (OUT / "report.md").write_text("\n".join(md))
 
@@ -232,6 +245,9 @@ td.pass{background:#d7f5d7}td.fail{background:#f8d0d0}img{max-width:100%;border:
     body += ["<h2>Closed loop: the limit cycle stiction causes</h2>",
              f"<p>{html.escape(LOOP_TEXT)}</p>", markdown_to_html(loop_table),
              "<img src='closed_loop.png' alt='closed loop'>"]
+    if bench:
+        body += ["<h2>Speed and memory (from <code>scripts/bench.sh</code>)</h2>",
+                 markdown_to_html(bench)]
     body.append("<p>CSV traces (time, OP, MV, expected MV) for every case and model: <code>traces/</code>.</p></body></html>")
     (OUT / "index.html").write_text("\n".join(body))
 

@@ -13,3 +13,5 @@ cargo bench --bench c_api
 cargo bench --bench instances | tail -1 > target/bench/instances.json
 .venv/bin/python python/bench/fmpy_isa.py
 .venv/bin/python python/bench/summary.py
+# The report picks the table up (a section of its own).
+.venv/bin/python python/report.py > /dev/null

@@ -13,7 +13,7 @@ use fmi_sys::fmi2::{
 use super::component::{Component, SavedState, guard, slice, slice_mut};
 use super::logger::Logger;
 use crate::saved_state;
-use crate::slave::{Slave, StepEvent};
+use crate::slave::{FmiResult, Slave, StepEvent};
 use crate::state_machine::Call;
 use crate::variables::{self, FMI_VERSION};
 
@@ -207,10 +207,11 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// Generates the typed get and set entry points: check the arrays, convert, call the slave.
+/// Generates the typed get and set entry points: check the arrays, call the slave with the C
+/// arrays themselves (no copy, no allocation: masters make these calls every step).
 macro_rules! get_set {
     ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
-     $slave_get:ident, $slave_set:ident, $to_c:expr, $from_c:expr, $zero:expr) => {
+     $slave_get:path, $slave_set:path) => {
         /// # Safety
         /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
         #[unsafe(no_mangle)]
@@ -227,13 +228,7 @@ macro_rules! get_set {
                 else {
                     return null_argument(component, $get_call, "vr or value");
                 };
-                let mut values = vec![$zero; nvr];
-                let result = component.slave.$slave_get(vrs, &mut values);
-                if result.is_ok() {
-                    for (o, v) in out.iter_mut().zip(values) {
-                        *o = $to_c(v);
-                    }
-                }
+                let result = $slave_get(&component.slave, vrs, out);
                 component.status(result)
             })
         }
@@ -254,80 +249,30 @@ macro_rules! get_set {
                 else {
                     return null_argument(component, $set_call, "vr or value");
                 };
-                let values: Vec<_> = input.iter().map(|&v| $from_c(v)).collect();
-                let result = component.slave.$slave_set(vrs, &values);
+                let result = $slave_set(&mut component.slave, vrs, input);
                 component.status(result)
             })
         }
     };
 }
 
-/// The same for types the slave uses as they are in C (Real, Integer): no copy, no allocation,
-/// since these are the calls a master makes every step.
-macro_rules! get_set_direct {
-    ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
-     $slave_get:ident, $slave_set:ident) => {
-        /// # Safety
-        /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $get(
-            c: fmi2Component,
-            vr: *const fmi2ValueReference,
-            nvr: usize,
-            value: *mut $c_type,
-        ) -> fmi2Status {
-            guard(c, $get_call, |component| {
-                // SAFETY: the master passes arrays of nvr elements.
-                let (Some(vrs), Some(out)) =
-                    (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
-                else {
-                    return null_argument(component, $get_call, "vr or value");
-                };
-                let result = component.slave.$slave_get(vrs, out);
-                component.status(result)
-            })
-        }
-
-        /// # Safety
-        /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $set(
-            c: fmi2Component,
-            vr: *const fmi2ValueReference,
-            nvr: usize,
-            value: *const $c_type,
-        ) -> fmi2Status {
-            guard(c, $set_call, |component| {
-                // SAFETY: the master passes arrays of nvr elements.
-                let (Some(vrs), Some(input)) =
-                    (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
-                else {
-                    return null_argument(component, $set_call, "vr or value");
-                };
-                let result = component.slave.$slave_set(vrs, input);
-                component.status(result)
-            })
-        }
-    };
-}
-
-get_set_direct!(
+get_set!(
     fmi2GetReal,
     fmi2SetReal,
     fmi2Real,
     Call::GetReal,
     Call::SetReal,
-    get_reals,
-    set_reals
+    Slave::get_reals,
+    Slave::set_reals
 );
-get_set_direct!(
+get_set!(
     fmi2GetInteger,
     fmi2SetInteger,
     fmi2Integer,
     Call::GetInteger,
     Call::SetInteger,
-    get_integers,
-    set_integers
+    Slave::get_integers,
+    Slave::set_integers
 );
 get_set!(
     fmi2GetBoolean,
@@ -335,12 +280,24 @@ get_set!(
     fmi2Boolean,
     Call::GetBoolean,
     Call::SetBoolean,
-    get_booleans,
-    set_booleans,
-    |v: bool| c_int::from(v),
-    |v: c_int| v != 0,
-    false
+    get_c_booleans,
+    set_c_booleans
 );
+
+/// fmi2Boolean is a C int; the slave speaks `bool`. Outputs are written only on success.
+fn get_c_booleans(slave: &Slave, vrs: &[u32], out: &mut [fmi2Boolean]) -> FmiResult<()> {
+    let mut values = vec![false; out.len()];
+    slave.get_booleans(vrs, &mut values)?;
+    for (o, v) in out.iter_mut().zip(values) {
+        *o = c_int::from(v);
+    }
+    Ok(())
+}
+
+fn set_c_booleans(slave: &mut Slave, vrs: &[u32], input: &[fmi2Boolean]) -> FmiResult<()> {
+    let values: Vec<bool> = input.iter().map(|&v| v != 0).collect();
+    slave.set_booleans(vrs, &values)
+}
 
 /// The FMU has no String variables: only an empty request succeeds.
 fn no_strings(

@@ -172,7 +172,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
     guard(c, Call::ExitInitializationMode, |component| {
         let result = component.slave.exit_initialization_mode();
         if result.is_ok()
-            && component.logger.is_enabled(super::logger::EVENTS)
+            && component.logger.events_enabled()
             && let Some(running) = component.slave.running()
         {
             component.logger.event(&format!(

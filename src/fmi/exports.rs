@@ -176,10 +176,11 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
             && let Some(running) = component.slave.running()
         {
             component.logger.event(&format!(
-                "initialised: model {}, fs = {}, fd = {}, valve at rest at MV = {}",
+                "initialised: model {}, fs = {}, fd = {}, Ts = {} s, valve at rest at MV = {}",
                 running.valve.kind().name(),
                 running.friction.fs(),
                 running.friction.fd(),
+                component.slave.ts,
                 running.valve.output().mv
             ));
         }

@@ -110,7 +110,6 @@ impl Slave {
     }
 
     /// Fails with a message naming the call and the state when the call is out of sequence.
-    #[inline]
     pub fn require(&self, call: Call) -> FmiResult<()> {
         if call.allowed_in(self.state) {
             Ok(())
@@ -200,7 +199,6 @@ impl Slave {
     }
 
     /// Finds a variable and checks that it may be set now.
-    #[inline]
     fn settable(&self, call: Call, vr: u32, var_type: VarType) -> FmiResult<&'static Variable> {
         let Some(var) = variables::find(vr, var_type) else {
             return error(format!(
@@ -240,7 +238,6 @@ impl Slave {
     }
 
     /// Sets Reals; all or nothing: a bad entry leaves every variable as it was.
-    #[inline]
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult<()> {
         let call = Call::SetReal;
         self.require(call)?;
@@ -351,7 +348,6 @@ impl Slave {
     }
 
     /// The outputs now: at rest during initialisation, else the last sample's result.
-    #[inline]
     fn output(&self) -> Output {
         match &self.running {
             Some(running) => running.valve.output(),
@@ -362,7 +358,6 @@ impl Slave {
         }
     }
 
-    #[inline]
     fn known(call: Call, vr: u32, var_type: VarType) -> FmiResult<()> {
         match variables::find(vr, var_type) {
             Some(_) => Ok(()),
@@ -373,7 +368,6 @@ impl Slave {
         }
     }
 
-    #[inline]
     pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> FmiResult<()> {
         let call = Call::GetReal;
         self.require(call)?;
@@ -420,7 +414,6 @@ impl Slave {
     /// takes the samples at the multiples of Ts in (t, t + h], OP held at its value for `t` or
     /// extrapolated with the input derivative. From then on MV and stuck report the last sample.
     /// `on_event` hears of break-aways, sticking and skipped fixed-point samples.
-    #[inline]
     pub fn do_step(
         &mut self,
         t: f64,

@@ -7,13 +7,19 @@ use stiction_valve::variables::vr;
 
 const TS: f64 = 0.01;
 
+/// The revised model, fs = 3, fd = 1, at rest at `op`.
 fn valve(ts: f64, op: f64) -> Slave {
+    valve_of(1, 3.0, 1.0, ts, op)
+}
+
+fn valve_of(model: i32, fs: f64, fd: f64, ts: f64, op: f64) -> Slave {
     let mut slave = Slave::new();
     slave.setup_experiment(0.0, None).unwrap();
     slave.enter_initialization_mode().unwrap();
     slave
-        .set_reals(&[vr::FS, vr::FD, vr::TS, vr::OP], &[3.0, 1.0, ts, op])
+        .set_reals(&[vr::FS, vr::FD, vr::TS, vr::OP], &[fs, fd, ts, op])
         .unwrap();
+    slave.set_integers(&[vr::MODEL], &[model]).unwrap();
     slave.exit_initialization_mode().unwrap();
     slave
 }
@@ -185,14 +191,7 @@ fn every_model_reaches_a_fixed_point_within_three_held_samples() {
     for model in 1..=5 {
         for (fs, fd) in [(3.0, 1.0), (3.0, 3.0), (3.0, -2.0), (0.0, 0.0)] {
             for ops in [[10.0, 20.0, 20.5], [10.0, 4.0, 9.0], [10.0, 120.0, -5.0]] {
-                let mut slave = Slave::new();
-                slave.setup_experiment(0.0, None).unwrap();
-                slave.enter_initialization_mode().unwrap();
-                slave
-                    .set_reals(&[vr::FS, vr::FD, vr::TS, vr::OP], &[fs, fd, TS, ops[0]])
-                    .unwrap();
-                slave.set_integers(&[vr::MODEL], &[model]).unwrap();
-                slave.exit_initialization_mode().unwrap();
+                let mut slave = valve_of(model, fs, fd, TS, ops[0]);
                 let mut t = 0.0;
                 for &op in &ops[1..] {
                     slave.set_reals(&[vr::OP], &[op]).unwrap();

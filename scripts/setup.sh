@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Installs everything the project needs on a fresh machine of the project's kind:
-# libclang-dev (fmi-sys runs bindgen at build time), libtbb12 (ecospy's native library needs it)
-# and a Python venv with pinned packages.
+# - Debian packages: libclang-dev (fmi-sys runs bindgen at build time), libtbb12 (ecospy's
+#   native library), and for the other platforms MinGW-w64 and aarch64 gcc (linkers and the C
+#   test master), qemu-user and Wine (to run those binaries here), llvm (llvm-lipo, llvm-objdump);
+# - the Rust targets of the platform table, and a pinned cargo-zigbuild (zig itself comes from
+#   the pinned PyPI package ziglang in the venv);
+# - a Python venv with the pinned requirements.txt.
 # Safe to run again: each step is skipped when it is already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,11 +15,28 @@ missing=()
 libraries=$(ldconfig -p 2>/dev/null || true)
 grep -q 'libclang\(-[0-9.]*\)\?\.so' <<<"$libraries" || missing+=(libclang-dev)
 grep -q 'libtbb\.so\.12' <<<"$libraries" || missing+=(libtbb12)
+command -v x86_64-w64-mingw32-gcc >/dev/null || missing+=(gcc-mingw-w64-x86-64)
+command -v aarch64-linux-gnu-gcc >/dev/null || missing+=(gcc-aarch64-linux-gnu)
+command -v qemu-aarch64 >/dev/null || missing+=(qemu-user)
+command -v wine >/dev/null || missing+=(wine wine64)
+compgen -G '/usr/bin/llvm-lipo*' >/dev/null || missing+=(llvm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]} (apt)"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
   apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+targets=(x86_64-pc-windows-gnu aarch64-unknown-linux-gnu x86_64-apple-darwin aarch64-apple-darwin)
+installed_targets=$(rustup target list --installed)
+for target in "${targets[@]}"; do
+  grep -qx "$target" <<<"$installed_targets" || rustup target add "$target"
+done
+
+zigbuild_version=0.24.1
+if [ "$(cargo-zigbuild --version 2>/dev/null || true)" != "cargo-zigbuild $zigbuild_version" ]; then
+  echo "setup: installing cargo-zigbuild $zigbuild_version"
+  cargo install --locked --quiet cargo-zigbuild --version "$zigbuild_version"
 fi
 
 if [ ! -x .venv/bin/python ]; then

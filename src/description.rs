@@ -22,10 +22,18 @@ struct ModelDescription {
     guid: String,
     #[serde(rename = "@description")]
     description: &'static str,
+    #[serde(rename = "@author")]
+    author: &'static str,
     #[serde(rename = "@version")]
     version: &'static str,
+    #[serde(rename = "@copyright")]
+    copyright: &'static str,
+    #[serde(rename = "@license")]
+    license: &'static str,
     #[serde(rename = "@generationTool")]
     generation_tool: String,
+    #[serde(rename = "@generationDateAndTime")]
+    generation_date_and_time: String,
     #[serde(rename = "@variableNamingConvention")]
     variable_naming_convention: &'static str,
     #[serde(rename = "@numberOfEventIndicators")]
@@ -234,8 +242,12 @@ fn model_structure() -> ModelStructure {
     }
 }
 
-/// The complete `modelDescription.xml` text.
-pub fn model_description_xml() -> Result<String, quick_xml::SeError> {
+pub const AUTHOR: &str = "The StictionValve developers";
+pub const COPYRIGHT: &str = "Copyright (c) 2026 The StictionValve developers";
+
+/// The complete `modelDescription.xml` text. `generated_at` is an xs:dateTime (the packager
+/// passes the commit's date, so the same commit gives the same bytes).
+pub fn model_description_xml(generated_at: &str) -> Result<String, quick_xml::SeError> {
     let description = ModelDescription {
         fmi_version: FMI_VERSION,
         model_name: MODEL_NAME,
@@ -243,8 +255,12 @@ pub fn model_description_xml() -> Result<String, quick_xml::SeError> {
         description: "A sticky control valve: OP (controller output) in, MV (stem position) out, \
                       with the revised binary-tree stiction model (Li et al. 2015) or an older \
                       published model",
+        author: AUTHOR,
         version: env!("CARGO_PKG_VERSION"),
+        copyright: COPYRIGHT,
+        license: env!("CARGO_PKG_LICENSE"),
         generation_tool: format!("stiction_valve {}", env!("CARGO_PKG_VERSION")),
+        generation_date_and_time: generated_at.to_string(),
         variable_naming_convention: "flat",
         number_of_event_indicators: 0,
         co_simulation: CoSimulation {

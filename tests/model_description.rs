@@ -71,9 +71,11 @@ fn all<'a>(elements: &'a [(String, Element)], path: &str) -> Vec<&'a Element> {
         .collect()
 }
 
+const GENERATED_AT: &str = "2026-12-13T21:30:00Z";
+
 #[test]
 fn variables_match_the_table() {
-    let xml = model_description_xml().expect("XML is written");
+    let xml = model_description_xml(GENERATED_AT).expect("XML is written");
     let els = elements(&xml);
     let root = all(&els, "fmiModelDescription");
     assert_eq!(root.len(), 1);
@@ -82,6 +84,14 @@ fn variables_match_the_table() {
     assert_eq!(root[0].get("modelName"), Some("StictionValve"));
     let cs = all(&els, "fmiModelDescription/CoSimulation");
     assert_eq!(cs[0].get("modelIdentifier"), Some("StictionValve"));
+    assert_eq!(root[0].get("generationDateAndTime"), Some(GENERATED_AT));
+    assert_eq!(root[0].get("license"), Some("MIT OR Apache-2.0"));
+    for attribute in ["author", "copyright", "generationTool"] {
+        assert!(
+            root[0].get(attribute).is_some_and(|a| !a.is_empty()),
+            "{attribute} is missing"
+        );
+    }
 
     let scalars = all(&els, "fmiModelDescription/ModelVariables/ScalarVariable");
     assert_eq!(scalars.len(), VARIABLES.len());
@@ -122,7 +132,7 @@ fn variables_match_the_table() {
 
 #[test]
 fn structure_units_and_categories_are_consistent() {
-    let xml = model_description_xml().expect("XML is written");
+    let xml = model_description_xml(GENERATED_AT).expect("XML is written");
     let els = elements(&xml);
     let outputs: Vec<usize> = VARIABLES
         .iter()

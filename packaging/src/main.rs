@@ -1,20 +1,28 @@
-//! `cargo run --release -p packaging`: builds the FMU library in release mode, writes
-//! `modelDescription.xml` from the variable table, and zips `target/fmu/StictionValve.fmu`
-//! with the library, `documentation/index.html` and the `model.png` icon.
+//! `cargo run --release -p packaging`: builds the FMU library for every platform of
+//! [`platforms::PLATFORMS`] (or those `STICTION_PLATFORMS` names: `host`, or folder names
+//! separated by commas), writes `modelDescription.xml` from the variable table, and zips
+//! `target/fmu/StictionValve.fmu` with the libraries, `documentation/index.html` and the
+//! `model.png` icon. It also writes `target/fmu/platforms.json`, the table the tests read.
 
+mod compile;
 mod documentation;
+mod generated_at;
 mod icon;
+mod macho;
 mod phase_loop;
+mod platforms;
 
 use std::error::Error;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::time::Instant;
 
 use stiction_valve::description::model_description_xml;
 use stiction_valve::variables::{MODEL_IDENTIFIER, guid};
 use zip::write::SimpleFileOptions;
+
+use compile::Toolchain;
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -29,39 +37,47 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-fn build_library(root: &Path) -> Result<(), Box<dyn Error>> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
-        .current_dir(root)
-        .args(["build", "--release", "--lib", "-p", "stiction_valve"])
-        .status()?;
-    if !status.success() {
-        return Err(format!("cargo build of the FMU library failed: {status}").into());
-    }
-    Ok(())
-}
-
 fn main() -> Result<(), Box<dyn Error>> {
     let root = workspace_root();
     let target = target_dir(&root);
-    build_library(&root)?;
-    let library = fs::read(target.join("release/libstiction_valve.so"))?;
-    let xml = model_description_xml()?;
+    fs::create_dir_all(&target)?;
+    let request = std::env::var("STICTION_PLATFORMS").ok();
+    let selected = platforms::selected(request.as_deref())?;
+    let toolchain = Toolchain {
+        root: root.clone(),
+        target_dir: target.clone(),
+    };
 
+    let started = Instant::now();
+    let mut libraries = Vec::new();
+    for platform in &selected {
+        libraries.push((platform, toolchain.library(platform)?));
+    }
+    let build_seconds = started.elapsed().as_secs_f64();
+
+    let generated = generated_at::commit_time(&root);
+    let xml = model_description_xml(&generated.xml_date_time())?;
     let fmu_dir = target.join("fmu");
     fs::create_dir_all(&fmu_dir)?;
     let fmu_path = fmu_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
     let mut zip = zip::ZipWriter::new(fs::File::create(&fmu_path)?);
+    // Every entry carries the commit's time: the same commit gives the same archive.
     let options = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(generated.zip_date_time()?)
         .unix_permissions(0o644);
     zip.start_file("modelDescription.xml", options)?;
     zip.write_all(xml.as_bytes())?;
-    zip.start_file(
-        format!("binaries/linux64/{MODEL_IDENTIFIER}.so"),
-        options.unix_permissions(0o755),
-    )?;
-    zip.write_all(&library)?;
+    for (platform, library) in &libraries {
+        zip.start_file(
+            format!(
+                "binaries/{}/{MODEL_IDENTIFIER}.{}",
+                platform.folder, platform.suffix
+            ),
+            options.unix_permissions(0o755),
+        )?;
+        zip.write_all(library)?;
+    }
     let points = phase_loop::nominal_loop();
     zip.start_file("documentation/index.html", options)?;
     zip.write_all(documentation::index_html(&points, guid()).as_bytes())?;
@@ -69,6 +85,22 @@ fn main() -> Result<(), Box<dyn Error>> {
     zip.write_all(&icon::model_png(&points)?)?;
     zip.finish()?;
     fs::write(fmu_dir.join("modelDescription.xml"), &xml)?;
-    println!("wrote {}", fmu_path.display());
+    let table = serde_json::json!({
+        "model_identifier": MODEL_IDENTIFIER,
+        "packaged": selected.iter().map(|p| p.folder).collect::<Vec<_>>(),
+        "platforms": platforms::PLATFORMS,
+        "build_seconds": build_seconds,
+    });
+    fs::write(
+        fmu_dir.join("platforms.json"),
+        serde_json::to_string_pretty(&table)?,
+    )?;
+    let size = fs::metadata(&fmu_path)?.len();
+    println!(
+        "wrote {} ({} platforms, {:.1} MB, libraries built in {build_seconds:.0} s)",
+        fmu_path.display(),
+        selected.len(),
+        size as f64 / 1e6
+    );
     Ok(())
 }

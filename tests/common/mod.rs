@@ -32,7 +32,11 @@ pub fn library_path() -> PathBuf {
         .parent()
         .and_then(|deps| deps.parent())
         .expect("target/<profile>/deps");
-    profile_dir.join("libstiction_valve.so")
+    profile_dir.join(format!(
+        "{}stiction_valve{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ))
 }
 
 pub fn load() -> Fmi2Binding {

@@ -1,0 +1,172 @@
+//! The one table of platforms the FMU carries binaries for (SPEC section 5): the folder in
+//! `binaries/`, the Rust targets, the file names, the minimum OS. The packager writes it to
+//! `target/fmu/platforms.json`, which the tests, the importer drivers and the report read, so
+//! nothing else names a folder or a library suffix.
+
+use serde::Serialize;
+
+/// How a slice is compiled and linked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Linker {
+    /// `cargo zigbuild`: zig links against an old glibc or the macOS SDK stubs.
+    Zig,
+    /// `cargo rustc` with MinGW-w64's gcc (through `packaging/link/`).
+    MinGw,
+}
+
+/// One Rust target whose library goes into a platform folder.
+#[derive(Debug, Serialize)]
+pub struct Slice {
+    pub triple: &'static str,
+    /// What `cargo zigbuild --target` is given: the triple, with a glibc floor for Linux.
+    pub zig_target: &'static str,
+    pub linker: Linker,
+    /// `MACOSX_DEPLOYMENT_TARGET` for Apple targets.
+    pub macos_deployment_target: Option<&'static str>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct Platform {
+    /// The FMI 2.0 folder in `binaries/`.
+    pub folder: &'static str,
+    /// The FMI 3.0 platform tuple of the same binary.
+    pub fmi3_folder: &'static str,
+    /// The library's name in the FMU: `<modelIdentifier>.<suffix>`.
+    pub suffix: &'static str,
+    /// What cargo names the cdylib it builds for these targets.
+    pub cargo_output: &'static str,
+    /// One slice, or several joined into one universal file (macOS).
+    pub slices: &'static [Slice],
+    pub minimum_os: &'static str,
+    /// What the test command does with this binary here.
+    pub tested_here: &'static str,
+    /// Whether the binary can run on this (x86_64 Linux) machine, natively or emulated.
+    pub runs_here: bool,
+}
+
+pub const PLATFORMS: &[Platform] = &[
+    Platform {
+        folder: "linux64",
+        fmi3_folder: "x86_64-linux",
+        suffix: "so",
+        cargo_output: "libstiction_valve.so",
+        slices: &[Slice {
+            triple: "x86_64-unknown-linux-gnu",
+            zig_target: "x86_64-unknown-linux-gnu.2.17",
+            linker: Linker::Zig,
+            macos_deployment_target: None,
+        }],
+        minimum_os: "glibc 2.17",
+        tested_here: "natively: fmpy, libcosim, Ecos, rust-fmi and the C test master",
+        runs_here: true,
+    },
+    Platform {
+        folder: "win64",
+        fmi3_folder: "x86_64-windows",
+        suffix: "dll",
+        cargo_output: "stiction_valve.dll",
+        slices: &[Slice {
+            triple: "x86_64-pc-windows-gnu",
+            zig_target: "x86_64-pc-windows-gnu",
+            linker: Linker::MinGw,
+            macos_deployment_target: None,
+        }],
+        minimum_os: "Windows 10",
+        tested_here: "under Wine: the C test master",
+        runs_here: true,
+    },
+    Platform {
+        folder: "darwin64",
+        fmi3_folder: "x86_64-darwin",
+        suffix: "dylib",
+        cargo_output: "libstiction_valve.dylib",
+        slices: &[
+            Slice {
+                triple: "x86_64-apple-darwin",
+                zig_target: "x86_64-apple-darwin",
+                linker: Linker::Zig,
+                macos_deployment_target: Some("10.12"),
+            },
+            Slice {
+                triple: "aarch64-apple-darwin",
+                zig_target: "aarch64-apple-darwin",
+                linker: Linker::Zig,
+                macos_deployment_target: Some("11.0"),
+            },
+        ],
+        minimum_os: "macOS 10.12 (x86_64), macOS 11 (arm64)",
+        tested_here: "inspected only: exports, slices, minimum macOS, arm64 signature",
+        runs_here: false,
+    },
+    Platform {
+        folder: "aarch64-linux",
+        fmi3_folder: "aarch64-linux",
+        suffix: "so",
+        cargo_output: "libstiction_valve.so",
+        slices: &[Slice {
+            triple: "aarch64-unknown-linux-gnu",
+            zig_target: "aarch64-unknown-linux-gnu.2.17",
+            linker: Linker::Zig,
+            macos_deployment_target: None,
+        }],
+        minimum_os: "glibc 2.17",
+        tested_here: "under qemu-user: the C test master",
+        runs_here: true,
+    },
+];
+
+/// The platform of the machine the packager runs on (for a quick local build).
+pub fn host() -> Option<&'static Platform> {
+    let triple = match (std::env::consts::ARCH, std::env::consts::OS) {
+        ("x86_64", "linux") => "x86_64-unknown-linux-gnu",
+        ("aarch64", "linux") => "aarch64-unknown-linux-gnu",
+        ("x86_64", "windows") => "x86_64-pc-windows-gnu",
+        (_, "macos") => "aarch64-apple-darwin",
+        _ => return None,
+    };
+    PLATFORMS
+        .iter()
+        .find(|p| p.slices.iter().any(|s| s.triple == triple))
+}
+
+/// The platforms to package: all, or those `STICTION_PLATFORMS` names (folder names separated
+/// by commas, or `host`).
+pub fn selected(request: Option<&str>) -> Result<Vec<&'static Platform>, String> {
+    let Some(request) = request
+        .map(str::trim)
+        .filter(|r| !r.is_empty() && *r != "all")
+    else {
+        return Ok(PLATFORMS.iter().collect());
+    };
+    request
+        .split(',')
+        .map(str::trim)
+        .map(|name| {
+            if name == "host" {
+                return host().ok_or_else(|| "this machine is none of the FMU's platforms".into());
+            }
+            PLATFORMS.iter().find(|p| p.folder == name).ok_or_else(|| {
+                let known: Vec<&str> = PLATFORMS.iter().map(|p| p.folder).collect();
+                format!("unknown platform {name:?} in STICTION_PLATFORMS; known: {known:?} or host")
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_folder_is_named_once_and_selectable() {
+        for platform in PLATFORMS {
+            let picked = selected(Some(platform.folder)).unwrap();
+            assert_eq!(picked.len(), 1);
+            assert_eq!(picked[0].folder, platform.folder);
+        }
+        assert_eq!(selected(None).unwrap().len(), PLATFORMS.len());
+        assert_eq!(selected(Some("all")).unwrap().len(), PLATFORMS.len());
+        assert!(selected(Some("linux64,beos")).is_err());
+    }
+}

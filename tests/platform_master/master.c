@@ -1,0 +1,171 @@
+/* A minimal FMI 2.0 Co-Simulation master, compiled for every platform the FMU ships (gcc,
+ * MinGW-w64, aarch64 gcc) and run there (natively, under Wine, under qemu-user) by
+ * tests/python/test_platforms.py. It loads the FMU's library, checks that every function named
+ * on the first input line resolves, then runs the traces that follow, one Co-Simulation step
+ * per OP sample, and prints MV after each step. Doubles travel as 16 hex digits of their bits,
+ * so nothing is lost or rounded on the way.
+ *
+ * usage: master LIBRARY < input
+ * input:  <n names> name...
+ *         <guid> <vr OP> <vr MV> <vr fs> <vr fd> <vr model> <step bits> <n traces>
+ *         per trace: <model> <fs bits> <fd bits> <n samples> <OP bits>...
+ * output: "missing NAME" for each name that does not resolve, then per trace one line of
+ *         MV bits (one per sample). Exit status 1 on any FMI error. */
+#define __USE_MINGW_ANSI_STDIO 1
+#include <inttypes.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _WIN32
+#include <windows.h>
+typedef HMODULE library_t;
+static library_t open_library(const char *path) { return LoadLibraryA(path); }
+static void *symbol(library_t lib, const char *name) { return (void *)GetProcAddress(lib, name); }
+#else
+#include <dlfcn.h>
+typedef void *library_t;
+static library_t open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *symbol(library_t lib, const char *name) { return dlsym(lib, name); }
+#endif
+
+typedef void *component_t;
+typedef unsigned int vr_t;
+typedef struct {
+  void (*logger)(void *, const char *, int, const char *, const char *, ...);
+  void *(*allocate)(size_t, size_t);
+  void (*free)(void *);
+  void (*step_finished)(void *, int);
+  void *environment;
+} callbacks_t;
+
+static void logger(void *env, const char *name, int status, const char *category,
+                   const char *format, ...) {
+  va_list args;
+  (void)env;
+  fprintf(stderr, "[%s] %s (status %d): ", name, category, status);
+  va_start(args, format);
+  vfprintf(stderr, format, args);
+  va_end(args);
+  fputc('\n', stderr);
+}
+
+static double read_double(void) {
+  char text[32];
+  uint64_t bits;
+  double value;
+  if (scanf("%31s", text) != 1) {
+    fprintf(stderr, "master: input ended early\n");
+    exit(2);
+  }
+  bits = strtoull(text, NULL, 16);
+  memcpy(&value, &bits, sizeof value);
+  return value;
+}
+
+static void print_double(double value) {
+  uint64_t bits;
+  memcpy(&bits, &value, sizeof bits);
+  printf("%016" PRIx64, bits);
+}
+
+#define CHECK(call)                                                    \
+  do {                                                                 \
+    int status_ = (call);                                              \
+    if (status_ != 0) {                                                \
+      fprintf(stderr, "master: %s returned %d\n", #call, status_);     \
+      return 1;                                                        \
+    }                                                                  \
+  } while (0)
+
+int main(int argc, char **argv) {
+  library_t lib;
+  int n_names, i, n_traces, trace;
+  char name[128], guid[128];
+  unsigned vr_op, vr_mv, vr_fs, vr_fd, vr_model;
+  double step;
+  callbacks_t callbacks = {logger, calloc, free, NULL, NULL};
+  component_t (*instantiate)(const char *, int, const char *, const char *, const callbacks_t *,
+                             int, int);
+  int (*setup)(component_t, int, double, double, int, double);
+  int (*enter_init)(component_t), (*exit_init)(component_t), (*terminate)(component_t);
+  void (*free_instance)(component_t);
+  int (*set_real)(component_t, const vr_t *, size_t, const double *);
+  int (*get_real)(component_t, const vr_t *, size_t, double *);
+  int (*set_integer)(component_t, const vr_t *, size_t, const int *);
+  int (*do_step)(component_t, double, double, int);
+
+  if (argc != 2) {
+    fprintf(stderr, "usage: master LIBRARY < input\n");
+    return 2;
+  }
+  lib = open_library(argv[1]);
+  if (!lib) {
+    fprintf(stderr, "master: cannot load %s\n", argv[1]);
+    return 1;
+  }
+  if (scanf("%d", &n_names) != 1) return 2;
+  for (i = 0; i < n_names; i++) {
+    if (scanf("%127s", name) != 1) return 2;
+    if (!symbol(lib, name)) printf("missing %s\n", name);
+  }
+  *(void **)&instantiate = symbol(lib, "fmi2Instantiate");
+  *(void **)&setup = symbol(lib, "fmi2SetupExperiment");
+  *(void **)&enter_init = symbol(lib, "fmi2EnterInitializationMode");
+  *(void **)&exit_init = symbol(lib, "fmi2ExitInitializationMode");
+  *(void **)&terminate = symbol(lib, "fmi2Terminate");
+  *(void **)&free_instance = symbol(lib, "fmi2FreeInstance");
+  *(void **)&set_real = symbol(lib, "fmi2SetReal");
+  *(void **)&get_real = symbol(lib, "fmi2GetReal");
+  *(void **)&set_integer = symbol(lib, "fmi2SetInteger");
+  *(void **)&do_step = symbol(lib, "fmi2DoStep");
+  if (!instantiate || !setup || !enter_init || !exit_init || !terminate || !free_instance ||
+      !set_real || !get_real || !set_integer || !do_step) {
+    fprintf(stderr, "master: the library lacks a function this master calls\n");
+    return 1;
+  }
+  if (scanf("%127s %u %u %u %u %u", guid, &vr_op, &vr_mv, &vr_fs, &vr_fd, &vr_model) != 6)
+    return 2;
+  step = read_double();
+  if (scanf("%d", &n_traces) != 1) return 2;
+  for (trace = 0; trace < n_traces; trace++) {
+    int model, n, k;
+    double fs, fd, *op, mv;
+    vr_t vrs[3] = {vr_fs, vr_fd, vr_op}, mv_vr = vr_mv, model_vr = vr_model, op_vr = vr_op;
+    double start[3];
+    component_t c;
+    if (scanf("%d", &model) != 1) return 2;
+    fs = read_double();
+    fd = read_double();
+    if (scanf("%d", &n) != 1 || n < 1) return 2;
+    op = malloc(sizeof *op * (size_t)n);
+    if (!op) return 1;
+    for (k = 0; k < n; k++) op[k] = read_double();
+    c = instantiate("valve", 1 /* fmi2CoSimulation */, guid, "file:///", &callbacks, 0, 0);
+    if (!c) {
+      fprintf(stderr, "master: fmi2Instantiate returned NULL\n");
+      return 1;
+    }
+    start[0] = fs;
+    start[1] = fd;
+    start[2] = op[0];
+    CHECK(setup(c, 0, 0.0, 0.0, 0, 0.0));
+    CHECK(enter_init(c));
+    CHECK(set_real(c, vrs, 3, start));
+    CHECK(set_integer(c, &model_vr, 1, &model));
+    CHECK(exit_init(c));
+    for (k = 0; k < n; k++) {
+      CHECK(set_real(c, &op_vr, 1, &op[k]));
+      CHECK(do_step(c, (double)k * step, step, 1));
+      CHECK(get_real(c, &mv_vr, 1, &mv));
+      if (k > 0) putchar(' ');
+      print_double(mv);
+    }
+    putchar('\n');
+    CHECK(terminate(c));
+    free_instance(c);
+    free(op);
+  }
+  return 0;
+}

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the lifecycle and call-sequence tests (instances created and freed by the thousand, FMU
 # states saved, serialised and freed, instances stepped from many threads, random call
-# sequences) under valgrind memcheck. Fails on any definite or indirect leak or memory error.
+# sequences, every C API case including the misplaced and unfreed FMU states) under valgrind
+# memcheck. Fails on any definite or indirect leak or memory error.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null || {
@@ -9,7 +10,7 @@ command -v valgrind >/dev/null || {
   apt-get update -qq && apt-get install -y -qq valgrind >/dev/null
 }
 cargo build -q
-for test in lifecycle call_sequence; do
+for test in lifecycle call_sequence c_api; do
   binary=$(cargo test -q --no-run --message-format=json --test "$test" 2>/dev/null |
     sed -n 's/.*"executable":"\([^"]*\)".*/\1/p' | tail -1)
   echo "leak-check: $test ($binary)"

@@ -5,7 +5,9 @@
 #   test master), qemu-user and Wine (to run those binaries here), llvm (llvm-lipo, llvm-objdump);
 # - the Rust targets of the platform table, and a pinned cargo-zigbuild (zig itself comes from
 #   the pinned PyPI package ziglang in the venv);
-# - a Python venv with the pinned requirements.txt.
+# - a Python venv with the pinned requirements.txt;
+# - with --for-tests, also rcodesign (the apple-codesign crate), the second verifier of the
+#   macOS binary's ad-hoc signature.
 # Safe to run again: each step is skipped when it is already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -47,4 +49,12 @@ if ! cmp -s requirements.txt .venv/.requirements.installed; then
   echo "setup: installing Python requirements"
   .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt
   cp requirements.txt .venv/.requirements.installed
+fi
+
+if [ "${1:-}" = "--for-tests" ]; then
+  codesign_version=0.29.0
+  if [ "$(rcodesign --version 2>/dev/null || true)" != "apple-codesign $codesign_version" ]; then
+    echo "setup: installing rcodesign $codesign_version (apple-codesign; a few minutes)"
+    cargo install --locked --quiet apple-codesign --version "$codesign_version"
+  fi
 fi

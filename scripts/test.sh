@@ -2,7 +2,7 @@
 # Every test, from a fresh machine: formatting, lints, Rust tests, the packaged FMU in fmpy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --for-tests
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 # The C API tests load the cdylib, which `cargo test` alone does not build.

@@ -588,3 +588,79 @@ fn input_derivatives_and_sample_period_through_the_c_api() {
     assert!((valve.mv() - 39.0).abs() < 1e-9);
     assert!(valve.logged("skipped"), "{:?}", messages_of(name));
 }
+
+#[test]
+fn misplaced_stale_and_foreign_state_pointers_are_refused_without_being_read() {
+    let fmu = load();
+    let valve = Instance::running(&fmu, "state-pointers", 4.0, 3.0, 1, 50.0);
+    let other = Instance::running(&fmu, "state-pointers-other", 4.0, 3.0, 1, 50.0);
+    assert_eq!(valve.sample(0.0, 0.1, 55.0), OK);
+    let mut state = save(&valve);
+    // fmusim 0.0.39's mistake: the state itself where its address belongs. The FMU would read
+    // the state's first bytes as a pointer and crash; it must refuse instead.
+    // SAFETY: deliberately wrong, as that importer calls it.
+    let by_value = unsafe { fmu.fmi2FreeFMUstate(valve.c, state as *mut fmi2FMUstate) };
+    assert_eq!(by_value, ERROR);
+    assert!(
+        valve.logged("fmi2FreeFMUstate: FMUstate is an FMU state itself"),
+        "{:?}",
+        valve.messages()
+    );
+    // SAFETY: the same mistake on the other functions that take the address of a state.
+    unsafe {
+        assert_eq!(fmu.fmi2Reset(valve.c), OK);
+        assert_eq!(
+            fmu.fmi2GetFMUstate(valve.c, state as *mut fmi2FMUstate),
+            ERROR
+        );
+        assert_eq!(fmu.fmi2Reset(valve.c), OK);
+        let bytes = [0 as std::ffi::c_char; 8];
+        let misplaced = state as *mut fmi2FMUstate;
+        assert_eq!(
+            fmu.fmi2DeSerializeFMUstate(valve.c, bytes.as_ptr(), 8, misplaced),
+            ERROR
+        );
+        assert_eq!(fmu.fmi2Reset(valve.c), OK);
+    }
+    // Another instance's state, and a pointer that is no state at all, are not touched.
+    let mut not_a_state: [u64; 4] = [0xdead_beef; 4];
+    let foreign = not_a_state.as_mut_ptr() as fmi2FMUstate;
+    // SAFETY: a live state of `valve` given to `other`; a stack array given as a state.
+    unsafe {
+        assert_eq!(fmu.fmi2SetFMUstate(other.c, state), ERROR);
+        assert!(other.logged("not a live state of this instance"));
+        assert_eq!(fmu.fmi2Reset(other.c), OK);
+        assert_eq!(fmu.fmi2SetFMUstate(valve.c, foreign), ERROR);
+        assert_eq!(fmu.fmi2Reset(valve.c), OK);
+        let mut size = 0usize;
+        assert_eq!(
+            fmu.fmi2SerializedFMUstateSize(valve.c, foreign, &mut size),
+            ERROR
+        );
+        assert_eq!(fmu.fmi2Reset(valve.c), OK);
+    }
+    assert_eq!(
+        not_a_state, [0xdead_beef; 4],
+        "the foreign memory is unchanged"
+    );
+    // Freed once, the state is stale: a second free is refused.
+    let stale = state;
+    // SAFETY: a live state, then the same pointer again after it was freed.
+    unsafe {
+        assert_eq!(fmu.fmi2FreeFMUstate(valve.c, &mut state), OK);
+        assert!(state.is_null());
+        let mut again = stale;
+        assert_eq!(fmu.fmi2FreeFMUstate(valve.c, &mut again), ERROR);
+        assert!(valve.logged("*FMUstate is not a live state of this instance"));
+    }
+}
+
+#[test]
+fn states_left_unfreed_go_with_their_instance() {
+    // fmi2FreeInstance frees them (the leak check runs this file's neighbours under valgrind).
+    let fmu = load();
+    let valve = Instance::running(&fmu, "unfreed-states", 4.0, 3.0, 1, 50.0);
+    for _ in 0..3 {
+        let _ = save(&valve);
+    }
+}

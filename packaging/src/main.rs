@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use stiction_valve::description::model_description_xml;
+use stiction_valve::exported_functions::FMI2_FUNCTIONS;
 use stiction_valve::variables::{MODEL_IDENTIFIER, guid};
 use zip::write::SimpleFileOptions;
 
@@ -89,6 +90,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         "model_identifier": MODEL_IDENTIFIER,
         "packaged": selected.iter().map(|p| p.folder).collect::<Vec<_>>(),
         "platforms": platforms::PLATFORMS,
+        "exports": FMI2_FUNCTIONS.as_slice(),
         "build_seconds": build_seconds,
     });
     fs::write(

@@ -41,8 +41,11 @@ pub struct Platform {
     pub minimum_os: &'static str,
     /// What the test command does with this binary here.
     pub tested_here: &'static str,
-    /// Whether the binary can run on this (x86_64 Linux) machine, natively or emulated.
-    pub runs_here: bool,
+    /// The C compiler (and flags) for the test master of this platform; empty where the
+    /// binary cannot run here.
+    pub test_master_cc: &'static [&'static str],
+    /// What runs the test master here: nothing (natively), Wine or qemu-user.
+    pub test_runner: &'static [&'static str],
 }
 
 pub const PLATFORMS: &[Platform] = &[
@@ -59,7 +62,8 @@ pub const PLATFORMS: &[Platform] = &[
         }],
         minimum_os: "glibc 2.17",
         tested_here: "natively: fmpy, libcosim, Ecos, rust-fmi and the C test master",
-        runs_here: true,
+        test_master_cc: &["gcc"],
+        test_runner: &[],
     },
     Platform {
         folder: "win64",
@@ -74,7 +78,8 @@ pub const PLATFORMS: &[Platform] = &[
         }],
         minimum_os: "Windows 10",
         tested_here: "under Wine: the C test master",
-        runs_here: true,
+        test_master_cc: &["x86_64-w64-mingw32-gcc"],
+        test_runner: &["wine"],
     },
     Platform {
         folder: "darwin64",
@@ -97,7 +102,8 @@ pub const PLATFORMS: &[Platform] = &[
         ],
         minimum_os: "macOS 10.12 (x86_64), macOS 11 (arm64)",
         tested_here: "inspected only: exports, slices, minimum macOS, arm64 signature",
-        runs_here: false,
+        test_master_cc: &[],
+        test_runner: &[],
     },
     Platform {
         folder: "aarch64-linux",
@@ -112,7 +118,9 @@ pub const PLATFORMS: &[Platform] = &[
         }],
         minimum_os: "glibc 2.17",
         tested_here: "under qemu-user: the C test master",
-        runs_here: true,
+        // gcc fuses a*b+c into one rounding on aarch64 unless told not to; Rust never does.
+        test_master_cc: &["aarch64-linux-gnu-gcc", "-ffp-contract=off"],
+        test_runner: &["qemu-aarch64", "-L", "/usr/aarch64-linux-gnu"],
     },
 ];
 

@@ -14,18 +14,19 @@ use crate::state_machine::Call;
 
 /// Marks live instances, so a stale or foreign pointer is refused instead of used.
 const COMPONENT_MAGIC: u64 = 0x5354_4943_5449_4f4e; // "STICTION"
-const STATE_MAGIC: u64 = 0x5356_5354_4154_4531; // "SVSTATE1"
 
 #[repr(C)]
 pub struct Component {
     magic: u64,
     pub slave: Slave,
     pub logger: Logger,
+    /// The FMU states this instance made and has not freed. A state pointer is looked up here
+    /// before it is touched, so a stale, foreign or misplaced pointer (fmusim 0.0.39 passes the
+    /// state itself to fmi2FreeFMUstate, not its address) is refused without being read.
+    states: Vec<fmi2FMUstate>,
 }
 
-#[repr(C)]
 pub struct SavedState {
-    magic: u64,
     pub slave: Slave,
 }
 
@@ -35,6 +36,7 @@ impl Component {
             magic: COMPONENT_MAGIC,
             slave,
             logger,
+            states: Vec::new(),
         })) as fmi2Component
     }
 
@@ -86,36 +88,54 @@ impl Component {
     }
 }
 
-impl SavedState {
-    pub fn into_raw(slave: Slave) -> fmi2FMUstate {
-        Box::into_raw(Box::new(SavedState {
-            magic: STATE_MAGIC,
-            slave,
-        })) as fmi2FMUstate
+impl Component {
+    /// A new FMU state owned by this instance.
+    pub fn new_state(&mut self, slave: Slave) -> fmi2FMUstate {
+        let state = Box::into_raw(Box::new(SavedState { slave })) as fmi2FMUstate;
+        self.states.push(state);
+        state
     }
 
-    /// # Safety
-    /// `s` must be NULL or point to readable memory of at least 8 bytes.
-    pub unsafe fn from_raw<'a>(s: fmi2FMUstate) -> Option<&'a mut SavedState> {
-        let state = s as *mut SavedState;
-        // SAFETY: as for `Component::from_raw`.
-        unsafe {
-            if state.is_null() || (*state).magic != STATE_MAGIC {
-                None
-            } else {
-                Some(&mut *state)
-            }
+    /// Whether `pointer` is one of this instance's live states (compared, never read).
+    pub fn owns_state(&self, pointer: *const std::ffi::c_void) -> bool {
+        self.states.iter().any(|&s| std::ptr::eq(s, pointer))
+    }
+
+    /// The state behind `s` if it is one of this instance's live states.
+    pub fn state(&self, s: fmi2FMUstate) -> Option<&SavedState> {
+        // SAFETY: a live state of this instance, made by `new_state`, not yet freed.
+        self.owns_state(s)
+            .then(|| unsafe { &*(s as *const SavedState) })
+    }
+
+    /// Overwrites one of this instance's live states; false if `s` is not one.
+    pub fn overwrite_state(&mut self, s: fmi2FMUstate, slave: Slave) -> bool {
+        if !self.owns_state(s) {
+            return false;
         }
+        // SAFETY: a live state of this instance; no other reference to it is held.
+        unsafe { (*(s as *mut SavedState)).slave = slave };
+        true
     }
 
-    /// # Safety
-    /// `s` must be a live state returned by `into_raw` and not used afterwards.
-    pub unsafe fn free(s: fmi2FMUstate) {
-        // SAFETY: as promised by the caller.
-        unsafe {
-            let state = s as *mut SavedState;
-            (*state).magic = 0;
-            drop(Box::from_raw(state));
+    /// Frees one of this instance's live states; false if `s` is not one.
+    pub fn free_state(&mut self, s: fmi2FMUstate) -> bool {
+        let Some(index) = self.states.iter().position(|&live| live == s) else {
+            return false;
+        };
+        self.states.swap_remove(index);
+        // SAFETY: made by `new_state` and removed from the live list, so freed once.
+        drop(unsafe { Box::from_raw(s as *mut SavedState) });
+        true
+    }
+}
+
+impl Drop for Component {
+    /// fmi2FreeInstance frees the states the master did not free.
+    fn drop(&mut self) {
+        for state in std::mem::take(&mut self.states) {
+            // SAFETY: each was made by `new_state` and is in the list once.
+            drop(unsafe { Box::from_raw(state as *mut SavedState) });
         }
     }
 }

@@ -10,7 +10,7 @@ use fmi_sys::fmi2::{
     fmi2Type_fmi2CoSimulation, fmi2ValueReference,
 };
 
-use super::component::{Component, SavedState, guard, slice, slice_mut};
+use super::component::{Component, guard, slice, slice_mut};
 use super::logger::Logger;
 use crate::saved_state;
 use crate::slave::{FmiResult, Slave, StepEvent};
@@ -353,8 +353,26 @@ pub unsafe extern "C" fn fmi2SetString(
     })
 }
 
+/// Refuses a state itself where the address of the master's state variable is expected
+/// (fmusim 0.0.39 calls `fmi2FreeFMUstate(c, state)`): the pointer is compared, never read.
+fn refuse_state_by_value(
+    component: &mut Component,
+    call: Call,
+    slot: *mut fmi2FMUstate,
+) -> Option<fmi2Status> {
+    component
+        .owns_state(slot as *const std::ffi::c_void)
+        .then(|| {
+            component.fail(&format!(
+                "{}: FMUstate is an FMU state itself, not the address of the variable that holds \
+             it: pass &state",
+                call.name()
+            ))
+        })
+}
+
 /// # Safety
-/// `state` points to an `fmi2FMUstate` that is NULL or a state of this FMU.
+/// `state` points to the master's `fmi2FMUstate` variable (NULL or a state of this instance).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     let call = Call::GetFmuState;
@@ -362,16 +380,20 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
         if let Err(e) = component.slave.require(call) {
             return component.status(Err(e));
         }
+        if let Some(refused) = refuse_state_by_value(component, call, state) {
+            return refused;
+        }
         // SAFETY: the master passes a pointer to its fmi2FMUstate variable, or NULL.
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return null_argument(component, call, "FMUstate");
         };
         let snapshot = component.slave.snapshot();
-        // SAFETY: *slot is NULL or a state this FMU returned earlier.
-        match unsafe { SavedState::from_raw(*slot) } {
-            Some(existing) => existing.slave = snapshot,
-            None if slot.is_null() => *slot = SavedState::into_raw(snapshot),
-            None => return component.fail("fmi2GetFMUstate: *FMUstate is not a state of this FMU"),
+        if slot.is_null() {
+            *slot = component.new_state(snapshot);
+        } else if !component.overwrite_state(*slot, snapshot) {
+            return component.fail(
+                "fmi2GetFMUstate: *FMUstate is neither NULL nor a live state of this instance",
+            );
         }
         fmi2Status_fmi2OK
     })
@@ -386,19 +408,19 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) 
         if let Err(e) = component.slave.require(call) {
             return component.status(Err(e));
         }
-        // SAFETY: NULL or a state this FMU returned.
-        match unsafe { SavedState::from_raw(state) } {
+        match component.state(state).map(|saved| saved.slave.clone()) {
             Some(saved) => {
-                component.slave.restore(&saved.slave);
+                component.slave.restore(&saved);
                 fmi2Status_fmi2OK
             }
-            None => component.fail("fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU"),
+            None => component
+                .fail("fmi2SetFMUstate: FMUstate is NULL or not a live state of this instance"),
         }
     })
 }
 
 /// # Safety
-/// `state` points to an `fmi2FMUstate` that is NULL or a state of this FMU.
+/// `state` points to the master's `fmi2FMUstate` variable (NULL or a state of this instance).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
@@ -409,6 +431,9 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
         if let Err(e) = component.slave.require(call) {
             return component.status(Err(e));
         }
+        if let Some(refused) = refuse_state_by_value(component, call, state) {
+            return refused;
+        }
         // SAFETY: the master passes a pointer to its fmi2FMUstate variable, or NULL.
         let Some(slot) = (unsafe { state.as_mut() }) else {
             return null_argument(component, call, "FMUstate");
@@ -416,12 +441,10 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
         if slot.is_null() {
             return fmi2Status_fmi2OK;
         }
-        // SAFETY: a non-null state from this FMU.
-        if unsafe { SavedState::from_raw(*slot) }.is_none() {
-            return component.fail("fmi2FreeFMUstate: *FMUstate is not a state of this FMU");
+        if !component.free_state(*slot) {
+            return component
+                .fail("fmi2FreeFMUstate: *FMUstate is not a live state of this instance");
         }
-        // SAFETY: checked live above; the slot is cleared so it is not used again.
-        unsafe { SavedState::free(*slot) };
         *slot = std::ptr::null_mut();
         fmi2Status_fmi2OK
     })
@@ -440,15 +463,17 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         if let Err(e) = component.slave.require(call) {
             return component.status(Err(e));
         }
-        // SAFETY: NULL or a state of this FMU; size NULL or writable.
-        let (Some(saved), Some(size)) = (unsafe { SavedState::from_raw(state) }, unsafe {
-            size.as_mut()
-        }) else {
+        let length = component
+            .state(state)
+            .map(|saved| saved_state::to_bytes(&saved.slave).len());
+        // SAFETY: NULL or writable.
+        let (Some(length), Some(size)) = (length, unsafe { size.as_mut() }) else {
             return component.fail(
-                "fmi2SerializedFMUstateSize: FMUstate is not a state of this FMU, or size is NULL",
+                "fmi2SerializedFMUstateSize: FMUstate is not a live state of this instance, or \
+                 size is NULL",
             );
         };
-        *size = saved_state::to_bytes(&saved.slave).len();
+        *size = length;
         fmi2Status_fmi2OK
     })
 }
@@ -467,11 +492,13 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         if let Err(e) = component.slave.require(call) {
             return component.status(Err(e));
         }
-        // SAFETY: NULL or a state of this FMU.
-        let Some(saved) = (unsafe { SavedState::from_raw(state) }) else {
-            return component.fail("fmi2SerializeFMUstate: FMUstate is not a state of this FMU");
+        let Some(serialized) = component
+            .state(state)
+            .map(|saved| saved_state::to_bytes(&saved.slave))
+        else {
+            return component
+                .fail("fmi2SerializeFMUstate: FMUstate is not a live state of this instance");
         };
-        let serialized = saved_state::to_bytes(&saved.slave);
         if size < serialized.len() {
             return component.fail(&format!(
                 "fmi2SerializeFMUstate: size {size} is less than the {} bytes needed",
@@ -488,7 +515,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 }
 
 /// # Safety
-/// `bytes` holds `size` readable bytes; `state` points to an `fmi2FMUstate`.
+/// `bytes` holds `size` readable bytes; `state` points to the master's `fmi2FMUstate` variable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: fmi2Component,
@@ -501,6 +528,9 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         if let Err(e) = component.slave.require(call) {
             return component.status(Err(e));
         }
+        if let Some(refused) = refuse_state_by_value(component, call, state) {
+            return refused;
+        }
         // SAFETY: the master passes `size` readable bytes and a pointer to its state variable.
         let (Some(input), Some(slot)) = (unsafe { slice(bytes as *const u8, size) }, unsafe {
             state.as_mut()
@@ -511,10 +541,13 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             Ok(slave) => slave,
             Err(e) => return component.fail(&format!("{}: {e}", call.name())),
         };
-        // SAFETY: *slot is NULL or a state this FMU returned.
-        match unsafe { SavedState::from_raw(*slot) } {
-            Some(existing) => existing.slave = slave,
-            None => *slot = SavedState::into_raw(slave),
+        if slot.is_null() {
+            *slot = component.new_state(slave);
+        } else if !component.overwrite_state(*slot, slave) {
+            return component.fail(
+                "fmi2DeSerializeFMUstate: *FMUstate is neither NULL nor a live state of this \
+                 instance",
+            );
         }
         fmi2Status_fmi2OK
     })

@@ -8,18 +8,36 @@ from pathlib import Path
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
+from isa import platforms
+
 
 def test_fmpy_finds_no_problem(fmu):
     assert validate_fmu(str(fmu)) == []
 
 
 def test_archive_holds_only_what_belongs(fmu):
+    # Exactly the packaged platforms' libraries (the packager's table), the description, the
+    # documentation and the icon.
+    table = platforms.table()
+    by_folder = {p["folder"]: p for p in table["platforms"]}
+    libraries = {platforms.library_name(by_folder[f], table["model_identifier"])
+                 for f in table["packaged"]}
     names = set(zipfile.ZipFile(fmu).namelist())
-    required = {"modelDescription.xml", "binaries/linux64/StictionValve.so"}
+    required = {"modelDescription.xml", "model.png", "documentation/index.html"} | libraries
     assert required <= names
-    allowed_prefixes = ("binaries/linux64/", "documentation/")
-    extra = {n for n in names - required if not n.startswith(allowed_prefixes) and n != "model.png"}
+    extra = {n for n in names - required if not n.startswith("documentation/")}
     assert not extra, extra
+
+
+def test_the_same_commit_gives_the_same_description(fmu):
+    md = read_model_description(str(fmu))
+    assert md.author and md.copyright and md.license == "MIT OR Apache-2.0"
+    commit_time = subprocess.run(["git", "log", "-1", "--format=%cd",
+                                  "--date=format-local:%Y-%m-%dT%H:%M:%SZ"],
+                                 capture_output=True, text=True, env={"TZ": "UTC"},
+                                 cwd=Path(__file__).parent).stdout.strip()
+    if commit_time:
+        assert md.generationDateAndTime == commit_time
 
 
 def test_interface_is_as_specified(fmu):

@@ -1,0 +1,93 @@
+"""The platform table the packager wrote (target/fmu/platforms.json), and the C test master
+built and run for each platform that can run here (natively, under Wine, under qemu-user)."""
+
+import json
+import os
+import struct
+import subprocess
+import zipfile
+from pathlib import Path
+
+from .simulate import FMU, ROOT
+
+TABLE = FMU.parent / "platforms.json"
+MASTER_SOURCE = ROOT / "tests" / "platform_master" / "master.c"
+PRNG_SHIM_SOURCE = ROOT / "tests" / "platform_master" / "process_prng_shim.c"
+WORK = ROOT / "target" / "platform-tests"
+
+
+def table():
+    """The packager's table: platforms, the packaged folders, the FMI functions exported."""
+    return json.loads(TABLE.read_text())
+
+
+def library_name(platform, model_identifier):
+    return f"binaries/{platform['folder']}/{model_identifier}.{platform['suffix']}"
+
+
+def extract_library(fmu, platform, model_identifier):
+    """The platform's library from the archive, written below target/platform-tests/."""
+    folder = WORK / platform["folder"]
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{model_identifier}.{platform['suffix']}"
+    path.write_bytes(zipfile.ZipFile(fmu).read(library_name(platform, model_identifier)))
+    return path
+
+
+def build_master(platform):
+    """Compiles the test master for the platform; on Windows with the test-only PRNG shim."""
+    folder = WORK / platform["folder"]
+    folder.mkdir(parents=True, exist_ok=True)
+    windows = platform["suffix"] == "dll"
+    master = folder / ("master.exe" if windows else "master")
+    cc = platform["test_master_cc"]
+    subprocess.run([*cc, "-O2", "-Wall", "-o", str(master), str(MASTER_SOURCE)]
+                   + ([] if windows else ["-ldl"]), check=True)
+    if windows:
+        # Wine 8.0 lacks bcryptprimitives' ProcessPrng, which Rust's std imports: a shim DLL
+        # beside the master provides it. It is never part of the FMU.
+        subprocess.run([*cc, "-O2", "-shared", "-o", str(folder / "bcryptprimitives.dll"),
+                        str(PRNG_SHIM_SOURCE), "-ladvapi32"], check=True)
+    return master
+
+
+def runner_environment():
+    env = dict(os.environ)
+    # A Wine prefix of the project's own, 64-bit, quiet; the shim DLL before Wine's builtin one.
+    env.update(WINEPREFIX=str(ROOT / "target" / "wine"), WINEARCH="win64", WINEDEBUG="-all",
+               WINEDLLOVERRIDES="bcryptprimitives=n,b")
+    return env
+
+
+def bits(x):
+    return struct.pack(">d", float(x)).hex()
+
+
+def from_bits(text):
+    return struct.unpack(">d", bytes.fromhex(text))[0]
+
+
+def master_input(names, guid, vrs, step, traces):
+    """The master's stdin: names to resolve, the run's set-up, then (model, fs, fd, ops)."""
+    lines = [f"{len(names)} {' '.join(names)}",
+             f"{guid} {vrs['OP']} {vrs['MV']} {vrs['fs']} {vrs['fd']} {vrs['model']} "
+             f"{bits(step)} {len(traces)}"]
+    for model, fs, fd, ops in traces:
+        lines.append(f"{model} {bits(fs)} {bits(fd)} {len(ops)} " + " ".join(map(bits, ops)))
+    return "\n".join(lines) + "\n"
+
+
+def run_master(platform, master, library, stdin):
+    """Runs the master on the library; returns (names that did not resolve, MV bits per trace)."""
+    # Wine gets the DLL by a relative name beside the master (a Windows path is not needed).
+    argument = library.name if platform["test_runner"][:1] == ["wine"] else str(library)
+    result = subprocess.run([*platform["test_runner"], str(master), argument], input=stdin,
+                            capture_output=True, text=True, cwd=master.parent,
+                            env=runner_environment(), timeout=900)
+    if result.returncode != 0:
+        raise RuntimeError(f"{platform['folder']} master failed ({result.returncode}): "
+                           f"{result.stderr[-2000:]}")
+    lines = result.stdout.splitlines()
+    missing = [line.split()[1] for line in lines if line.startswith("missing ")]
+    traces = [line.split() for line in lines if not line.startswith("missing ")]
+    return missing, traces

@@ -1,0 +1,177 @@
+"""Every binary in the archive (SPEC section 5), checked where it can run and inspected where it
+cannot: the C test master, built for each platform that runs here (natively, under Wine, under
+qemu-user), runs all five models on the 15 ISA cases and the Fig. 5 reversal and must give the
+Python reference's MV, and bit for bit linux64's; every binary exports exactly the FMI
+functions; the Linux ones need no glibc newer than their floor; the Windows DLL needs no MinGW
+runtime; the macOS file holds both slices with their minimum versions and a valid arm64
+ad-hoc signature."""
+
+import re
+import shutil
+import subprocess
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import read_model_description
+
+from isa import binaries, platforms, reference, suite
+
+TABLE = platforms.table()
+PLATFORMS = {p["folder"]: p for p in TABLE["platforms"]}
+RUNNABLE = [f for f, p in PLATFORMS.items() if p["test_master_cc"]]
+NATIVE = next(f for f in RUNNABLE if not PLATFORMS[f]["test_runner"])
+TOL = 1e-9
+TRACES = [(model, test, valve) for model in suite.MODELS for test, valve in suite.cases()] + [
+    (model, "reversal", suite.REVERSAL_VALVE) for model in suite.MODELS]
+
+
+def packaged(folder):
+    if folder not in TABLE["packaged"]:
+        pytest.skip(f"{folder} not packaged (STICTION_PLATFORMS={','.join(TABLE['packaged'])})")
+    return PLATFORMS[folder]
+
+
+def signal(test):
+    return suite.reversal() if test == "reversal" else suite.TESTS[test]()
+
+
+@pytest.fixture(scope="module")
+def library(fmu):
+    def extract(folder):
+        return platforms.extract_library(fmu, packaged(folder), TABLE["model_identifier"])
+    return extract
+
+
+@pytest.fixture(scope="module")
+def master_runs(fmu, library):
+    """MV bits of the 80 traces on each runnable platform, computed once."""
+    md = read_model_description(str(fmu))
+    vrs = {v.name: v.valueReference for v in md.modelVariables}
+    traces = [(model, valve.fs, valve.fd, signal(test)[1]) for model, test, valve in TRACES]
+    stdin = platforms.master_input(TABLE["exports"], md.guid, vrs, suite.STEP, traces)
+    runs = {}
+    for folder in RUNNABLE:
+        if folder not in TABLE["packaged"]:
+            continue
+        platform = PLATFORMS[folder]
+        master = platforms.build_master(platform)
+        runs[folder] = platforms.run_master(platform, master, library(folder), stdin)
+    return runs
+
+
+def test_archive_holds_one_library_per_packaged_platform(fmu):
+    names = set(zipfile.ZipFile(fmu).namelist())
+    binaries_in = {n for n in names if n.startswith("binaries/")}
+    expected = {platforms.library_name(PLATFORMS[f], TABLE["model_identifier"])
+                for f in TABLE["packaged"]}
+    assert binaries_in == expected
+
+
+@pytest.mark.parametrize("folder", RUNNABLE)
+def test_master_resolves_every_fmi_function(master_runs, folder):
+    packaged(folder)
+    missing, _ = master_runs[folder]
+    assert missing == []
+
+
+@pytest.mark.parametrize("folder", RUNNABLE)
+def test_master_gives_the_reference_mv(master_runs, folder):
+    packaged(folder)
+    _, runs = master_runs[folder]
+    assert len(runs) == len(TRACES)
+    for (model, test, valve), mv_bits in zip(TRACES, runs):
+        _, op = signal(test)
+        # mv[k] answers op[k]; the reference's element 0 is the rest before the first sample.
+        expected = np.array(reference.MODELS[model](np.r_[op[:1], op], valve.fs, valve.fd))[1:]
+        mv = np.array([platforms.from_bits(b) for b in mv_bits])
+        assert len(mv) == len(expected), f"{suite.MODELS[model]} {test}/{valve.name}"
+        worst = np.max(np.abs(mv - expected))
+        assert worst < TOL, f"{suite.MODELS[model]} {test}/{valve.name}: {worst}"
+    assert max(np.ptp([platforms.from_bits(b) for b in run]) for run in runs) > 50.0
+
+
+@pytest.mark.parametrize("folder", [f for f in RUNNABLE if PLATFORMS[f]["test_runner"]])
+def test_mv_is_bit_for_bit_that_of_the_native_binary(master_runs, folder):
+    packaged(folder)
+    packaged(NATIVE)
+    assert master_runs[folder][1] == master_runs[NATIVE][1]
+
+
+@pytest.mark.parametrize("folder", sorted(PLATFORMS))
+def test_binary_exports_exactly_the_fmi_functions(library, folder):
+    platform = packaged(folder)
+    path = library(folder)
+    expected = sorted(TABLE["exports"])
+    match binaries.kind(path):
+        case "elf":
+            assert binaries.elf_exports(path) == expected
+        case "pe":
+            assert binaries.pe_exports(path) == expected
+        case "macho":
+            for slice_ in platform["slices"]:
+                arch = binaries.macho_arch(slice_["triple"])
+                assert binaries.macho_exports(path, arch) == expected, arch
+
+
+@pytest.mark.parametrize("folder", sorted(f for f, p in PLATFORMS.items()
+                                          if p["minimum_os"].startswith("glibc")))
+def test_linux_binary_needs_no_glibc_newer_than_its_floor(library, folder):
+    platform = packaged(folder)
+    floor = tuple(map(int, re.search(r"glibc (\d+)\.(\d+)", platform["minimum_os"]).groups()))
+    versions = binaries.elf_glibc_versions(library(folder))
+    assert versions, "no versioned glibc symbol found: the check would be vacuous"
+    assert max(versions) <= floor, versions
+
+
+@pytest.mark.parametrize("folder", sorted(f for f, p in PLATFORMS.items() if p["suffix"] == "dll"))
+def test_windows_dll_needs_only_system_dlls(library, folder):
+    packaged(folder)
+    imports = binaries.pe_imports(library(folder))
+    mingw_runtime = [d for d in imports if d.startswith(("libgcc", "libwinpthread", "libstdc++"))]
+    assert imports and not mingw_runtime, imports
+
+
+MACOS = sorted(f for f, p in PLATFORMS.items() if p["suffix"] == "dylib")
+
+
+@pytest.mark.parametrize("folder", MACOS)
+def test_macos_file_holds_every_slice_with_its_minimum_os(library, folder):
+    platform = packaged(folder)
+    path = library(folder)
+    wanted = {binaries.macho_arch(s["triple"]): s["macos_deployment_target"]
+              for s in platform["slices"]}
+    assert binaries.macho_archs(path) == sorted(wanted)
+    for arch, version in wanted.items():
+        assert binaries.macho_minimum_os(path, arch) == version, arch
+
+
+@pytest.mark.parametrize("folder", MACOS)
+def test_macos_arm64_slice_has_a_valid_adhoc_signature(library, folder):
+    packaged(folder)
+    path = library(folder)
+    checked = binaries.check_adhoc_signature(binaries.arm64_slice(path.read_bytes()))
+    assert checked
+    # A second, independent verifier: the apple-codesign crate's rcodesign (installed by the
+    # test set-up). It checks every code digest; the one problem it must report is the missing
+    # certificate (CMS) blob, which an ad-hoc signature does not have by definition.
+    rcodesign = shutil.which("rcodesign")
+    if not rcodesign:
+        pytest.fail("rcodesign is missing: scripts/setup.sh --for-tests installs it")
+    thin = path.with_suffix(".arm64")
+    subprocess.run([binaries.tool("llvm-lipo"), str(path), "-thin", "arm64", "-output",
+                    str(thin)], check=True)
+    result = subprocess.run([rcodesign, "verify", str(thin)], capture_output=True, text=True)
+    problems = [line for line in (result.stdout + result.stderr).splitlines()
+                if line and not line.startswith(("(the verify command", "Error: problems"))]
+    assert problems == ["no cryptographic signature present"], problems
+
+
+def test_adhoc_signature_check_catches_a_changed_page(library):
+    # The checker above must be able to fail: flip one byte of code in a copy.
+    if not MACOS:
+        pytest.skip("no macOS platform in the table")
+    thin = bytearray(binaries.arm64_slice(library(packaged(MACOS[0])["folder"]).read_bytes()))
+    thin[0x4000] ^= 0xFF
+    with pytest.raises(AssertionError, match="does not match its hash"):
+        binaries.check_adhoc_signature(bytes(thin))

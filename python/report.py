@@ -19,8 +19,8 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import closed_loop  # noqa: E402
-from isa import reference, suite  # noqa: E402
-from isa.simulate import ROOT, run, sampled_inputs  # noqa: E402
+from isa import platforms, reference, suite  # noqa: E402
+from isa.simulate import FMU, ROOT, run, sampled_inputs  # noqa: E402
 
 OUT = ROOT / "target" / "report"
 PASS_TOLERANCE = 0.5  # % of travel
@@ -216,8 +216,25 @@ def bench_section():
     return BENCH_SUMMARY.read_text().strip()
 
 
+def platform_section():
+    """The packaged platforms (the packager's table), the archive's size and the build time."""
+    table = platforms.table()
+    rows = ["| folder | built for | minimum OS | in this archive | how it is checked here |",
+            "|---|---|---|---|---|"]
+    for p in table["platforms"]:
+        triples = " + ".join(s["triple"] for s in p["slices"])
+        packaged = "yes" if p["folder"] in table["packaged"] else "no"
+        rows.append(f"| binaries/{p['folder']} | {triples} | {p['minimum_os']} | {packaged} | "
+                    f"{p['tested_here']} |")
+    size = FMU.stat().st_size / 1e6
+    rows += ["", f"Archive: {size:.1f} MB; the libraries were built in "
+                 f"{table['build_seconds']:.0f} s (this run of the packager)."]
+    return "\n".join(rows)
+
+
 def write_pages(table, time_pngs, phase_pngs, loop_table):
     bench = bench_section()
+    platform_md = platform_section()
     md = ["# StictionValve ISA report", "", INTRO, "", "## ISA pass table", "",
           compact_markdown_table(table), "",
           "v, n, r: vendor, nominal and rough valve. Worst deviation of each failing case:", "",
@@ -227,6 +244,7 @@ def write_pages(table, time_pngs, phase_pngs, loop_table):
     md += [f"![{name}]({name})" for name in phase_pngs]
     md += ["", "## Closed loop: the limit cycle stiction causes", "", LOOP_TEXT, "",
            loop_table, "", "![closed loop](closed_loop.png)"]
+    md += ["", "## Platforms", "", platform_md]
     if bench:
         md += ["", "## Speed and memory (from `scripts/bench.sh`)", "", bench]
     md += ["", "CSV traces (time, OP, MV, expected MV) for every case and model: `traces/`.", ""]
@@ -245,6 +263,9 @@ td.pass{background:#d7f5d7}td.fail{background:#f8d0d0}img{max-width:100%;border:
     body += ["<h2>Closed loop: the limit cycle stiction causes</h2>",
              f"<p>{html.escape(LOOP_TEXT)}</p>", markdown_to_html(loop_table),
              "<img src='closed_loop.png' alt='closed loop'>"]
+    platform_rows, _, platform_note = platform_md.partition("\n\n")
+    body += ["<h2>Platforms</h2>", markdown_to_html(platform_rows),
+             f"<p>{html.escape(platform_note)}</p>"]
     if bench:
         body += ["<h2>Speed and memory (from <code>scripts/bench.sh</code>)</h2>",
                  markdown_to_html(bench)]

@@ -1,6 +1,7 @@
 //! `documentation/index.html`: what the block is, its variables (from the table), its models
 //! with their references, and a phase plot of the stiction signature (inline SVG).
 
+use crate::platforms::PLATFORMS;
 use stiction_valve::model::ModelKind;
 use stiction_valve::variables::{Start, VARIABLES};
 
@@ -89,6 +90,18 @@ pub fn index_html(points: &[(f64, f64)], guid: &str) -> String {
             escape(v.description)
         ));
     }
+    let platforms: String = PLATFORMS
+        .iter()
+        .map(|p| {
+            let triples: Vec<&str> = p.slices.iter().map(|s| s.triple).collect();
+            format!(
+                "<tr><td><code>binaries/{}</code></td><td>{}</td><td>{}</td></tr>\n",
+                p.folder,
+                triples.join(" + "),
+                p.minimum_os
+            )
+        })
+        .collect();
     let mut models = String::new();
     for kind in ModelKind::ALL {
         models.push_str(&format!(
@@ -120,6 +133,7 @@ plus deadband S and the slip jump J, fs = (S + J)/2 and fd = (S - J)/2. A valid 
 fs &gt;= 0 and |fd| &lt;= fs (fd &lt; 0 when J &gt; S). fs = fd = 0 is an ideal valve.</p>\n\
 <h2>Variables</h2>\n<table><tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>meaning</th></tr>\n{rows}</table>\n\
 <h2>Models</h2>\n<table><tr><th>model</th><th>name</th><th>reference</th><th>behaviour</th></tr>\n{models}</table>\n\
+<h2>Platforms</h2>\n<table><tr><th>folder</th><th>built for</th><th>minimum OS</th></tr>\n{platforms}</table>\n\
 <h2>The stiction signature</h2>\n<p>OP-MV phase plot of the revised model, nominal valve \
 (fs = 32.22 %, fd = 26.72 %), OP = 50 + 45 sin(2&pi;t/4 s) sampled every 0.01 s. The dashed line is \
 an ideal valve.</p>\n{}\n<p><small>GUID {guid}</small></p>\n</body></html>\n",

@@ -1,5 +1,6 @@
 """The packaged FMU passes fmpy's validation and holds exactly what belongs in it."""
 
+import re
 import subprocess
 import sys
 import zipfile
@@ -29,15 +30,21 @@ def test_archive_holds_only_what_belongs(fmu):
     assert not extra, extra
 
 
-def test_the_same_commit_gives_the_same_description(fmu):
+def test_generation_time_is_a_commit_time_and_the_entries_carry_it(fmu):
+    # Reproducible: the packager stamps the commit's time, not the clock's, on the description
+    # and on every zip entry (the archive may come from an earlier commit than HEAD).
     md = read_model_description(str(fmu))
     assert md.author and md.copyright and md.license == "MIT OR Apache-2.0"
-    commit_time = subprocess.run(["git", "log", "-1", "--format=%cd",
-                                  "--date=format-local:%Y-%m-%dT%H:%M:%SZ"],
-                                 capture_output=True, text=True, env={"TZ": "UTC"},
-                                 cwd=Path(__file__).parent).stdout.strip()
-    if commit_time:
-        assert md.generationDateAndTime == commit_time
+    stamp = md.generationDateAndTime
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", stamp), stamp
+    entry_times = {info.date_time for info in zipfile.ZipFile(fmu).infolist()}
+    assert entry_times == {tuple(int(x) for x in re.split(r"[-T:Z]", stamp)[:6])}
+    commit_times = subprocess.run(["git", "log", "--format=%cd",
+                                   "--date=format-local:%Y-%m-%dT%H:%M:%SZ"],
+                                  capture_output=True, text=True, env={"TZ": "UTC"},
+                                  cwd=Path(__file__).parent).stdout.split()
+    if commit_times:
+        assert stamp in commit_times
 
 
 def test_interface_is_as_specified(fmu):

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-# The benches load target/release/libstiction_valve.so, which `cargo bench` does not rebuild.
+# The benches load the release cdylib in target/release/, which `cargo bench` does not rebuild.
 cargo build --release
 cargo run --release -p packaging
 mkdir -p target/bench

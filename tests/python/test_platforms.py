@@ -1,7 +1,7 @@
 """Every binary in the archive (SPEC section 5), checked where it can run and inspected where it
 cannot: the C test master, built for each platform that runs here (natively, under Wine, under
 qemu-user), runs all five models on the 15 ISA cases and the Fig. 5 reversal and must give the
-Python reference's MV, and bit for bit linux64's; every binary exports exactly the FMI
+Python reference's MV, and bit for bit the native binary's; every binary exports exactly the FMI
 functions; the Linux ones need no glibc newer than their floor; the Windows DLL needs no MinGW
 runtime; the macOS file holds both slices with their minimum versions and a valid arm64
 ad-hoc signature."""

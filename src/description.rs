@@ -38,6 +38,8 @@ struct ModelDescription {
     variable_naming_convention: &'static str,
     #[serde(rename = "@numberOfEventIndicators")]
     number_of_event_indicators: u32,
+    #[serde(rename = "ModelExchange")]
+    model_exchange: ModelExchange,
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions")]
@@ -50,6 +52,24 @@ struct ModelDescription {
     model_variables: ModelVariables,
     #[serde(rename = "ModelStructure")]
     model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_integrator_step_not_needed: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: bool,
 }
 
 #[derive(Serialize)]
@@ -263,6 +283,16 @@ pub fn model_description_xml(generated_at: &str) -> Result<String, quick_xml::Se
         generation_date_and_time: generated_at.to_string(),
         variable_naming_convention: "flat",
         number_of_event_indicators: 0,
+        model_exchange: ModelExchange {
+            model_identifier: MODEL_IDENTIFIER,
+            // Nothing happens between the time events.
+            completed_integrator_step_not_needed: true,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        },
         co_simulation: CoSimulation {
             model_identifier: MODEL_IDENTIFIER,
             can_handle_variable_communication_step_size: true,

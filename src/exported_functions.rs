@@ -2,8 +2,9 @@
 // each platform's export list (a Rust dependency's `#[no_mangle]` helper would otherwise be
 // exported too), and the platform tests compare every binary's export table with it.
 
-/// The FMI 2.0 common and Co-Simulation functions (the standard requires all of them).
-pub const FMI2_FUNCTIONS: [&str; 34] = [
+/// The FMI 2.0 common, Co-Simulation and Model Exchange functions (the standard requires all
+/// of them for an FMU of both interfaces).
+pub const FMI2_FUNCTIONS: [&str; 44] = [
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",
     "fmi2SetDebugLogging",
@@ -38,4 +39,14 @@ pub const FMI2_FUNCTIONS: [&str; 34] = [
     "fmi2GetIntegerStatus",
     "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
 ];

@@ -43,9 +43,26 @@ pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
     Some(first..(last + 1).max(first))
 }
 
+/// The first instant n·Ts after t (beyond the tolerance): Model Exchange's next time event.
+pub fn next_instant_after(t: f64, ts: f64) -> f64 {
+    (last_at_or_before(t, ts) + 1) as f64 * ts
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_next_event_is_the_next_instant() {
+        assert_eq!(next_instant_after(0.0, 0.01), 0.01);
+        assert_eq!(next_instant_after(0.01, 0.01), 0.02);
+        // A time a rounding error short of an instant counts as on it.
+        assert_eq!(
+            next_instant_after(0.1 + 0.2 - 0.3 + 0.03 - 1e-15, 0.01),
+            0.04
+        );
+        assert_eq!(next_instant_after(0.005, 0.01), 0.01);
+    }
 
     #[test]
     fn a_step_holds_the_instants_after_its_start_up_to_its_end() {

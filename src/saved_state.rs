@@ -3,19 +3,21 @@
 //! ```text
 //! magic "SVSTATE\0" | version u16 | interface digest u128 | body length u32 | body | check u64
 //! body: machine state u8 | model i32 | fs, fd, op, dOP/dt, Ts, time f64 | has stop u8 | stop f64
-//!       | running u8 [ | model kind u8 | word count u8 | words f64... ]
+//!       | interface u8 | sampled until f64 | running u8 [ | model kind u8 | word count u8
+//!       | words f64... ]
 //! ```
 //! The interface digest rejects states of another FMU or another interface version; the check
 //! (FNV-1a over all bytes before it) rejects corrupt ones. Every field is validated on reading.
 
 use crate::model::{Friction, ModelKind, Valve};
 use crate::slave::{Running, Slave};
-use crate::state_machine::MachineState;
+use crate::state_machine::{Interface, MachineState};
 use crate::variables::{self, fnv1a_128};
 
 const MAGIC: &[u8; 8] = b"SVSTATE\0";
-/// 2: Ts and the pending input derivative.
-pub const FORMAT_VERSION: u16 = 2;
+/// 2: Ts and the pending input derivative. 3: the interface (Co-Simulation or Model Exchange),
+/// the Model Exchange machine states and the time sampled up to.
+pub const FORMAT_VERSION: u16 = 3;
 
 fn interface_digest() -> u128 {
     static DIGEST: std::sync::OnceLock<u128> = std::sync::OnceLock::new();
@@ -42,6 +44,8 @@ pub fn to_bytes(slave: &Slave) -> Vec<u8> {
     }
     body.push(u8::from(slave.stop_time.is_some()));
     body.extend(slave.stop_time.unwrap_or(0.0).to_le_bytes());
+    body.push(slave.interface.code());
+    body.extend(slave.sampled_until.to_le_bytes());
     match &slave.running {
         None => body.push(0),
         Some(running) => {
@@ -140,6 +144,10 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
     let (op_slope, ts, time) = (reader.f64()?, reader.f64()?, reader.f64()?);
     let has_stop = reader.flag("stop time")?;
     let stop = reader.f64()?;
+    let interface_code = reader.u8()?;
+    let interface = Interface::from_code(interface_code)
+        .ok_or_else(|| format!("interface code {interface_code} is unknown"))?;
+    let sampled_until = reader.f64()?;
     let running = if reader.flag("running")? {
         let kind_code = reader.u8()?;
         let kind = ModelKind::from_code(i32::from(kind_code))
@@ -166,7 +174,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
     if !has_stop && stop.to_bits() != 0 {
         return Err("a stop time is present though its flag says there is none".into());
     }
-    if !time.is_finite() || (has_stop && !stop.is_finite()) {
+    if !time.is_finite() || !sampled_until.is_finite() || (has_stop && !stop.is_finite()) {
         return Err("the saved time is not finite".into());
     }
     if !(op_slope.is_finite() && ts.is_finite() && ts >= 0.0) {
@@ -177,12 +185,26 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
     if ModelKind::from_code(model).is_none() {
         return Err(format!("the saved model parameter {model} is not a model"));
     }
-    if state == MachineState::Fatal
+    use MachineState::*;
+    if state == Fatal
         || (running.is_some()
-            != matches!(state, MachineState::StepComplete | MachineState::Terminated))
+            != matches!(
+                state,
+                StepComplete | EventMode | ContinuousTimeMode | Terminated
+            ))
     {
         return Err(format!(
             "the saved machine state {state} does not fit the saved valve"
+        ));
+    }
+    let of_interface = match state {
+        StepComplete => Some(Interface::CoSimulation),
+        EventMode | ContinuousTimeMode => Some(Interface::ModelExchange),
+        _ => None,
+    };
+    if of_interface.is_some_and(|i| i != interface) {
+        return Err(format!(
+            "the saved machine state {state} is not one of {interface}"
         ));
     }
     Ok(Slave {
@@ -196,6 +218,8 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
         time,
         stop_time: has_stop.then_some(stop),
         running,
+        interface,
+        sampled_until,
     })
 }
 

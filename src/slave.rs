@@ -4,8 +4,8 @@
 use std::fmt;
 
 use crate::model::{Friction, ModelKind, Output, Valve};
-use crate::sampling::samples_in;
-use crate::state_machine::{Call, MachineState};
+use crate::sampling::{next_instant_after, samples_in};
+use crate::state_machine::{Call, Interface, MachineState};
 use crate::variables::{
     self, Causality, DEFAULT_FD, DEFAULT_FS, DEFAULT_MODEL, DEFAULT_OP, DEFAULT_TS, VarType,
     Variability, Variable, vr,
@@ -48,6 +48,56 @@ pub enum StepEvent {
     FixedPoint { time: f64, skipped: i64 },
 }
 
+/// The sample instants n·Ts of one step or event, and the OP to sample at each: `op` at time
+/// `t`, extrapolated with `slope` (Ts = 0: one sample of `op`).
+struct Instants {
+    samples: std::ops::Range<i64>,
+    ts: f64,
+    t: f64,
+    op: f64,
+    slope: f64,
+}
+
+impl Instants {
+    fn sample(self, running: &mut Running, on_event: &mut impl FnMut(StepEvent)) {
+        let Instants {
+            samples,
+            ts,
+            t,
+            op,
+            slope,
+        } = self;
+        let end = samples.end;
+        for n in samples {
+            let (time, u) = if ts > 0.0 {
+                let instant = n as f64 * ts;
+                (instant, op + slope * (instant - t))
+            } else {
+                (t, op)
+            };
+            let held = ts > 0.0 && slope == 0.0;
+            let previous = held.then(|| running.valve.clone());
+            let before = running.valve.output();
+            let after = running.valve.sample(&running.friction, u);
+            if before.stuck != after.stuck {
+                on_event(StepEvent::Changed {
+                    time,
+                    before,
+                    after,
+                });
+            }
+            // The same input into the same state gives the same state: nothing more to do.
+            if previous.as_ref() == Some(&running.valve) && n + 1 < end {
+                on_event(StepEvent::FixedPoint {
+                    time,
+                    skipped: end - n - 1,
+                });
+                break;
+            }
+        }
+    }
+}
+
 /// Most samples one step may compute while OP varies (about a second of work); a held OP
 /// reaches a fixed point and costs nothing however long the step.
 pub const MAX_VARYING_SAMPLES_PER_STEP: i64 = 100_000_000;
@@ -66,6 +116,16 @@ pub struct Slave {
     pub(crate) time: f64,
     pub(crate) stop_time: Option<f64>,
     pub(crate) running: Option<Running>,
+    pub(crate) interface: Interface,
+    /// Model Exchange: the sample instants up to this time have been taken.
+    pub(crate) sampled_until: f64,
+}
+
+/// What fmi2NewDiscreteStates reports: the valve has no continuous states and never asks to
+/// iterate or stop, so only the next time event is news.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventInfo {
+    pub next_event_time: f64,
 }
 
 impl Default for Slave {
@@ -83,6 +143,10 @@ fn time_tolerance(t: f64) -> f64 {
 
 impl Slave {
     pub fn new() -> Self {
+        Self::for_interface(Interface::CoSimulation)
+    }
+
+    pub fn for_interface(interface: Interface) -> Self {
         Self {
             state: MachineState::Instantiated,
             fs: DEFAULT_FS,
@@ -94,7 +158,13 @@ impl Slave {
             time: 0.0,
             stop_time: None,
             running: None,
+            interface,
+            sampled_until: 0.0,
         }
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     pub fn state(&self) -> MachineState {
@@ -111,6 +181,15 @@ impl Slave {
 
     /// Fails with a message naming the call and the state when the call is out of sequence.
     pub fn require(&self, call: Call) -> FmiResult<()> {
+        if let Some(interface) = call.interface()
+            && interface != self.interface
+        {
+            return error(format!(
+                "{} is a {interface} function; this instance was instantiated for {}",
+                call.name(),
+                self.interface
+            ));
+        }
         if call.allowed_in(self.state) {
             Ok(())
         } else {
@@ -150,6 +229,7 @@ impl Slave {
             ));
         }
         self.time = start_time;
+        self.sampled_until = start_time;
         self.stop_time = stop_time;
         Ok(())
     }
@@ -177,11 +257,22 @@ impl Slave {
                 self.op
             ));
         }
+        if self.interface == Interface::ModelExchange && self.ts <= 0.0 {
+            return error(format!(
+                "fmi2ExitInitializationMode: Ts = {} has no meaning in Model Exchange (there are \
+                 no communication steps to sample at): set Ts > 0, the valve's sample period",
+                self.ts
+            ));
+        }
         self.running = Some(Running {
             friction,
             valve: Valve::at_rest(kind, self.op),
         });
-        self.state = MachineState::StepComplete;
+        self.sampled_until = self.time;
+        self.state = match self.interface {
+            Interface::CoSimulation => MachineState::StepComplete,
+            Interface::ModelExchange => MachineState::EventMode,
+        };
         Ok(())
     }
 
@@ -194,7 +285,7 @@ impl Slave {
     /// Back to the state right after instantiation, with the default parameters.
     pub fn reset(&mut self) -> FmiResult<()> {
         self.require(Call::Reset)?;
-        *self = Self::new();
+        *self = Self::for_interface(self.interface);
         Ok(())
     }
 
@@ -213,7 +304,10 @@ impl Slave {
                 var.name
             )),
             (Causality::Parameter, Variability::Fixed)
-                if self.state == MachineState::StepComplete =>
+                if !matches!(
+                    self.state,
+                    MachineState::Instantiated | MachineState::InitializationMode
+                ) =>
             {
                 error(format!(
                     "{}: {} is a fixed parameter and cannot be set after initialisation (state {})",
@@ -479,37 +573,105 @@ impl Slave {
         let Some(running) = self.running.as_mut() else {
             return error("fmi2DoStep: the valve was not initialised");
         };
-        let end = samples.end;
-        for n in samples {
-            let (time, u) = if ts > 0.0 {
-                let instant = n as f64 * ts;
-                (instant, op + slope * (instant - t))
-            } else {
-                (t, op)
-            };
-            let held = ts > 0.0 && slope == 0.0;
-            let previous = held.then(|| running.valve.clone());
-            let before = running.valve.output();
-            let after = running.valve.sample(&running.friction, u);
-            if before.stuck != after.stuck {
-                on_event(StepEvent::Changed {
-                    time,
-                    before,
-                    after,
-                });
-            }
-            // The same input into the same state gives the same state: nothing more to do.
-            if previous.as_ref() == Some(&running.valve) && n + 1 < end {
-                on_event(StepEvent::FixedPoint {
-                    time,
-                    skipped: end - n - 1,
-                });
-                break;
-            }
-        }
+        let instants = Instants {
+            samples,
+            ts,
+            t,
+            op,
+            slope,
+        };
+        instants.sample(running, &mut on_event);
         self.time = t + h;
+        self.sampled_until = self.time;
         self.op_slope = 0.0;
         Ok(())
+    }
+
+    /// fmi2SetTime (Model Exchange): the master's time; never back before the last event.
+    pub fn set_time(&mut self, time: f64) -> FmiResult<()> {
+        self.require(Call::SetTime)?;
+        if !time.is_finite() || time < self.sampled_until - time_tolerance(self.sampled_until) {
+            return error(format!(
+                "fmi2SetTime: time = {time} must be finite and not before the last event at {}",
+                self.sampled_until
+            ));
+        }
+        self.time = time;
+        Ok(())
+    }
+
+    pub fn enter_event_mode(&mut self) -> FmiResult<()> {
+        self.require(Call::EnterEventMode)?;
+        self.state = MachineState::EventMode;
+        Ok(())
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> FmiResult<()> {
+        self.require(Call::EnterContinuousTimeMode)?;
+        self.state = MachineState::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// fmi2CompletedIntegratorStep: nothing happens between events.
+    pub fn completed_integrator_step(&mut self) -> FmiResult<()> {
+        self.require(Call::CompletedIntegratorStep)
+    }
+
+    /// The ME functions on continuous states and event indicators, of which the valve has
+    /// none: allowed in their states, and only with zero elements.
+    pub fn no_continuous_states(&self, call: Call, n: usize) -> FmiResult<()> {
+        self.require(call)?;
+        if n != 0 {
+            return error(format!(
+                "{}: {n} elements asked for, but StictionValve has no continuous states and no \
+                 event indicators",
+                call.name()
+            ));
+        }
+        Ok(())
+    }
+
+    /// The first sample instant after the current time (Model Exchange's next time event).
+    pub fn next_event_time(&self) -> f64 {
+        next_instant_after(self.time, self.ts)
+    }
+
+    /// fmi2NewDiscreteStates (Model Exchange): takes the sample instants up to the current
+    /// time with the OP set now (normally exactly one, the time event the master stopped at)
+    /// and reports the next time event. A non-finite OP fails and changes nothing.
+    pub fn new_discrete_states(
+        &mut self,
+        mut on_event: impl FnMut(StepEvent),
+    ) -> FmiResult<EventInfo> {
+        self.require(Call::NewDiscreteStates)?;
+        let (from, to, ts, op) = (self.sampled_until, self.time, self.ts, self.op);
+        let Some(samples) = samples_in(from, to - from, ts) else {
+            return error(format!(
+                "fmi2NewDiscreteStates: t = {to} lies too many sample periods Ts = {ts} from 0 \
+                 for exact sample instants"
+            ));
+        };
+        if !samples.is_empty() && !op.is_finite() {
+            return error(format!(
+                "fmi2NewDiscreteStates: OP = {op} at t = {to} is not finite; the valve state is \
+                 unchanged"
+            ));
+        }
+        let Some(running) = self.running.as_mut() else {
+            return error("fmi2NewDiscreteStates: the valve was not initialised");
+        };
+        let instants = Instants {
+            samples,
+            ts,
+            t: to,
+            op,
+            slope: 0.0,
+        };
+        instants.sample(running, &mut on_event);
+        self.sampled_until = to;
+        Ok(EventInfo {
+            next_event_time: self.next_event_time(),
+        })
     }
 
     /// Copies everything an FMU state must hold.
@@ -517,9 +679,17 @@ impl Slave {
         self.clone()
     }
 
-    /// Puts a snapshot back; the machine state comes with it.
-    pub fn restore(&mut self, snapshot: &Slave) {
+    /// Puts a snapshot back; the machine state comes with it. A state of the other interface
+    /// is refused: its machine states mean nothing here.
+    pub fn restore(&mut self, snapshot: &Slave) -> FmiResult<()> {
+        if snapshot.interface != self.interface {
+            return error(format!(
+                "fmi2SetFMUstate: the state was saved by a {} instance; this one is {}",
+                snapshot.interface, self.interface
+            ));
+        }
         *self = snapshot.clone();
+        Ok(())
     }
 }
 

@@ -1,12 +1,49 @@
-//! The FMI 2.0 Co-Simulation call sequence: which function may be called in which state.
+//! The call sequence of FMI 2.0 Co-Simulation and Model Exchange: which function may be called
+//! in which state (the standard's tables, as in the Reference-FMUs).
 
 use std::fmt;
+
+/// The two FMI interfaces an instance can be made for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl Interface {
+    pub fn code(self) -> u8 {
+        match self {
+            Self::CoSimulation => 0,
+            Self::ModelExchange => 1,
+        }
+    }
+
+    pub fn from_code(code: u8) -> Option<Self> {
+        [Self::CoSimulation, Self::ModelExchange]
+            .into_iter()
+            .find(|i| i.code() == code)
+    }
+}
+
+impl fmt::Display for Interface {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::CoSimulation => "Co-Simulation",
+            Self::ModelExchange => "Model Exchange",
+        })
+    }
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MachineState {
     Instantiated,
     InitializationMode,
+    /// Co-Simulation: between steps.
     StepComplete,
+    /// Model Exchange: time stands still; the valve samples at a time event.
+    EventMode,
+    /// Model Exchange: the master integrates (this FMU has no continuous states).
+    ContinuousTimeMode,
     Terminated,
     /// A call returned fmi2Error (FMI 2.0 section 2.1.3): the simulation cannot go on until
     /// fmi2SetFMUstate restores an earlier state or fmi2Reset starts again; outputs stay
@@ -17,10 +54,12 @@ pub enum MachineState {
 }
 
 impl MachineState {
-    pub const ALL: [MachineState; 6] = [
+    pub const ALL: [MachineState; 8] = [
         MachineState::Instantiated,
         MachineState::InitializationMode,
         MachineState::StepComplete,
+        MachineState::EventMode,
+        MachineState::ContinuousTimeMode,
         MachineState::Terminated,
         MachineState::Error,
         MachineState::Fatal,
@@ -34,6 +73,8 @@ impl MachineState {
             Self::Terminated => 3,
             Self::Fatal => 4,
             Self::Error => 5,
+            Self::EventMode => 6,
+            Self::ContinuousTimeMode => 7,
         }
     }
 
@@ -77,6 +118,16 @@ pub enum Call {
     DoStep,
     CancelStep,
     GetStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 impl Call {
@@ -108,37 +159,94 @@ impl Call {
             Self::DoStep => "fmi2DoStep",
             Self::CancelStep => "fmi2CancelStep",
             Self::GetStatus => "fmi2GetStatus",
+            Self::EnterEventMode => "fmi2EnterEventMode",
+            Self::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Self::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Self::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Self::SetTime => "fmi2SetTime",
+            Self::SetContinuousStates => "fmi2SetContinuousStates",
+            Self::GetDerivatives => "fmi2GetDerivatives",
+            Self::GetEventIndicators => "fmi2GetEventIndicators",
+            Self::GetContinuousStates => "fmi2GetContinuousStates",
+            Self::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
-    /// The table of allowed states (FMI 2.0 section 4.2.4). This FMU is never in
+    /// The interface a call belongs to; `None` for the functions both share.
+    pub fn interface(self) -> Option<Interface> {
+        match self {
+            Self::DoStep
+            | Self::CancelStep
+            | Self::GetStatus
+            | Self::SetRealInputDerivatives
+            | Self::GetRealOutputDerivatives => Some(Interface::CoSimulation),
+            Self::EnterEventMode
+            | Self::NewDiscreteStates
+            | Self::EnterContinuousTimeMode
+            | Self::CompletedIntegratorStep
+            | Self::SetTime
+            | Self::SetContinuousStates
+            | Self::GetDerivatives
+            | Self::GetEventIndicators
+            | Self::GetContinuousStates
+            | Self::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
+            _ => None,
+        }
+    }
+
+    /// The table of allowed states (FMI 2.0 sections 3.2.3 and 4.2.4). This FMU is never in
     /// StepInProgress, StepFailed or StepCanceled: its steps are synchronous and only fail on
-    /// bad input, which is fmi2Error.
+    /// bad input, which is fmi2Error. Calls of the other interface are refused before this
+    /// table is asked ([`Call::interface`]).
     pub fn allowed_in(self, state: MachineState) -> bool {
         use MachineState::*;
+        let running = matches!(state, StepComplete | EventMode | ContinuousTimeMode);
         match self {
             Self::SetupExperiment | Self::EnterInitializationMode => state == Instantiated,
             Self::ExitInitializationMode => state == InitializationMode,
-            Self::Terminate | Self::DoStep => state == StepComplete,
+            Self::Terminate => running,
+            Self::DoStep => state == StepComplete,
             Self::GetReal | Self::GetInteger | Self::GetBoolean | Self::GetString => {
-                matches!(
-                    state,
-                    InitializationMode | StepComplete | Terminated | Error
-                )
+                running || matches!(state, InitializationMode | Terminated | Error)
             }
             Self::GetDirectionalDerivative => {
-                matches!(state, InitializationMode | StepComplete | Terminated)
+                running || matches!(state, InitializationMode | Terminated)
             }
-            Self::SetReal
-            | Self::SetInteger
-            | Self::SetBoolean
-            | Self::SetString
-            | Self::SetRealInputDerivatives => {
+            Self::SetReal => running || matches!(state, Instantiated | InitializationMode),
+            // Integers, Booleans and Strings are discrete: not while the master integrates.
+            Self::SetInteger | Self::SetBoolean | Self::SetString => {
+                matches!(
+                    state,
+                    Instantiated | InitializationMode | StepComplete | EventMode
+                )
+            }
+            Self::SetRealInputDerivatives => {
                 matches!(state, Instantiated | InitializationMode | StepComplete)
             }
             Self::GetRealOutputDerivatives => matches!(state, StepComplete | Terminated),
             Self::GetStatus => matches!(state, StepComplete | Terminated | Error),
             Self::CancelStep => false,
+            Self::EnterEventMode => matches!(state, EventMode | ContinuousTimeMode),
+            Self::NewDiscreteStates | Self::EnterContinuousTimeMode => state == EventMode,
+            Self::CompletedIntegratorStep | Self::SetContinuousStates => {
+                state == ContinuousTimeMode
+            }
+            Self::SetTime => matches!(state, EventMode | ContinuousTimeMode),
+            Self::GetEventIndicators | Self::GetContinuousStates => {
+                matches!(
+                    state,
+                    InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error
+                )
+            }
+            Self::GetDerivatives => {
+                matches!(state, EventMode | ContinuousTimeMode | Terminated | Error)
+            }
+            Self::GetNominalsOfContinuousStates => {
+                matches!(
+                    state,
+                    Instantiated | EventMode | ContinuousTimeMode | Terminated | Error
+                )
+            }
             // A state saved in error would only restore the error.
             Self::GetFmuState => !matches!(state, Error | Fatal),
             Self::SetDebugLogging
@@ -199,5 +307,26 @@ mod tests {
         assert!(!Call::DoStep.allowed_in(MachineState::InitializationMode));
         assert!(Call::DoStep.allowed_in(MachineState::StepComplete));
         assert!(!Call::SetReal.allowed_in(MachineState::Terminated));
+    }
+
+    #[test]
+    fn model_exchange_modes() {
+        use MachineState::*;
+        assert!(Call::NewDiscreteStates.allowed_in(EventMode));
+        assert!(!Call::NewDiscreteStates.allowed_in(ContinuousTimeMode));
+        assert!(Call::SetTime.allowed_in(ContinuousTimeMode));
+        assert!(
+            Call::SetReal.allowed_in(ContinuousTimeMode),
+            "inputs while integrating"
+        );
+        assert!(
+            !Call::SetInteger.allowed_in(ContinuousTimeMode),
+            "discrete: events only"
+        );
+        assert!(Call::Terminate.allowed_in(EventMode));
+        assert!(!Call::DoStep.allowed_in(EventMode));
+        assert_eq!(Call::DoStep.interface(), Some(Interface::CoSimulation));
+        assert_eq!(Call::SetTime.interface(), Some(Interface::ModelExchange));
+        assert_eq!(Call::GetReal.interface(), None);
     }
 }

@@ -94,8 +94,9 @@ pub const DEFAULT_FS: f64 = 32.22;
 pub const DEFAULT_FD: f64 = 26.72;
 pub const DEFAULT_MODEL: i32 = 1;
 pub const DEFAULT_OP: f64 = 0.0;
-/// 0: one sample per communication step.
-pub const DEFAULT_TS: f64 = 0.0;
+/// The valve's sample period by default (SPEC section 1): results do not depend on the
+/// master's step, and Model Exchange works with the defaults.
+pub const DEFAULT_TS: f64 = 0.01;
 
 /// In `<ModelVariables>` order; `index` in `<ModelStructure>` is the 1-based position here.
 pub const VARIABLES: &[Variable] = &[
@@ -117,7 +118,8 @@ pub const VARIABLES: &[Variable] = &[
         vr: vr::MV,
         var_type: VarType::Real,
         causality: Causality::Output,
-        variability: Variability::Continuous,
+        // Piecewise constant: it changes only at the valve's samples.
+        variability: Variability::Discrete,
         description: "Actual stem position",
         unit: Some(PERCENT),
         start: None,
@@ -184,7 +186,7 @@ pub const VARIABLES: &[Variable] = &[
         var_type: VarType::Real,
         causality: Causality::Parameter,
         variability: Variability::Fixed,
-        description: "Sample period: 0 samples OP once per communication step (at its start); Ts > 0 samples at the multiples of Ts, OP held or extrapolated with its input derivative, so MV does not depend on the master's step",
+        description: "Sample period of the valve: it samples OP at the multiples of Ts (Model Exchange: time events; Co-Simulation: OP held or extrapolated with its input derivative), so MV does not depend on the master's step; 0 samples once per communication step (Co-Simulation only)",
         unit: Some(SECOND),
         start: Some(Start::Real(DEFAULT_TS)),
         min: Some(0.0),

@@ -10,7 +10,7 @@ use common::*;
 use fmi_sys::fmi2::{fmi2FMUstate, fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange};
 
 #[test]
-fn all_34_functions_are_exported() {
+fn all_44_functions_are_exported() {
     let fmu = load();
     assert!(fmu.fmi2Instantiate.is_ok() && fmu.fmi2DoStep.is_ok());
     let missing: Vec<&str> = [
@@ -69,6 +69,31 @@ fn all_34_functions_are_exported() {
         ("fmi2GetIntegerStatus", fmu.fmi2GetIntegerStatus.is_ok()),
         ("fmi2GetBooleanStatus", fmu.fmi2GetBooleanStatus.is_ok()),
         ("fmi2GetStringStatus", fmu.fmi2GetStringStatus.is_ok()),
+        ("fmi2EnterEventMode", fmu.fmi2EnterEventMode.is_ok()),
+        ("fmi2NewDiscreteStates", fmu.fmi2NewDiscreteStates.is_ok()),
+        (
+            "fmi2EnterContinuousTimeMode",
+            fmu.fmi2EnterContinuousTimeMode.is_ok(),
+        ),
+        (
+            "fmi2CompletedIntegratorStep",
+            fmu.fmi2CompletedIntegratorStep.is_ok(),
+        ),
+        ("fmi2SetTime", fmu.fmi2SetTime.is_ok()),
+        (
+            "fmi2SetContinuousStates",
+            fmu.fmi2SetContinuousStates.is_ok(),
+        ),
+        ("fmi2GetDerivatives", fmu.fmi2GetDerivatives.is_ok()),
+        ("fmi2GetEventIndicators", fmu.fmi2GetEventIndicators.is_ok()),
+        (
+            "fmi2GetContinuousStates",
+            fmu.fmi2GetContinuousStates.is_ok(),
+        ),
+        (
+            "fmi2GetNominalsOfContinuousStates",
+            fmu.fmi2GetNominalsOfContinuousStates.is_ok(),
+        ),
     ]
     .into_iter()
     .filter(|(_, ok)| !ok)
@@ -92,12 +117,14 @@ fn instantiate_refuses_wrong_guid_type_and_null_arguments() {
         messages_of("wrong-guid")
     );
     assert!(
-        Instance::try_new(&fmu, "me-type", fmi2Type_fmi2ModelExchange, &guid(), false).is_none()
+        Instance::try_new(&fmu, "me-type", fmi2Type_fmi2ModelExchange, &guid(), false).is_some(),
+        "Model Exchange is accepted"
     );
+    assert!(Instance::try_new(&fmu, "bad-type", 7, &guid(), false).is_none());
     assert!(
-        messages_of("me-type")
+        messages_of("bad-type")
             .iter()
-            .any(|m| m.contains("Co-Simulation"))
+            .any(|m| m.contains("neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"))
     );
     let callbacks = callbacks();
     // SAFETY: NULL arguments are what is being tested.
@@ -501,8 +528,9 @@ fn bad_state_bytes_are_rejected_and_change_nothing() {
     assert!(valve.logged("check sum"));
     assert!(valve.logged("not a StictionValve FMU state"));
     assert!(valve.logged("truncated") || valve.logged("body length"));
-    assert_eq!(valve.sample(0.1, 0.1, 56.0), OK);
-    assert_eq!(valve.mv(), 53.0);
+    // The valve stuck at 52 during the held first step (Ts = 0.01 s): 57 breaks away, to 57 - fd.
+    assert_eq!(valve.sample(0.1, 0.1, 57.0), OK);
+    assert_eq!(valve.mv(), 54.0);
     // SAFETY: the state came from this FMU.
     unsafe { fmu.fmi2FreeFMUstate(valve.c, &mut state) };
 }

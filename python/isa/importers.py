@@ -11,7 +11,7 @@ import numpy as np
 from .simulate import FMU, ROOT
 from .suite import STEP
 
-VR_OP, VR_MV, VR_FS, VR_FD, VR_MODEL = 1, 2, 4, 5, 6
+VR_OP, VR_MV, VR_FS, VR_FD, VR_MODEL, VR_TS = 1, 2, 4, 5, 6, 7
 
 
 def fmpy_slave(fmu=FMU, name="valve"):

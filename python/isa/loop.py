@@ -1,9 +1,12 @@
 """A flow loop as control engineers build it around the valve: a PI controller, the valve and a
 first-order-plus-dead-time process, advanced together with one communication step h.
 
-At t_k the controller reads y_k and sets OP_k; the valve's doStep(t_k, h) answers OP_k with
-MV_{k+1}; over (t_k, t_k+1] the process sees the MV the valve held, MV_k, delayed by the dead
-time, and is integrated exactly for an input held over the step (zero-order hold).
+At t_k the controller reads y_k and sets OP_k; the valve's doStep(t_k, h) takes its samples at
+the multiples of its sample period Ts in (t_k, t_k + h] with OP_k held (h = 0.1 s, Ts = 0.01 s:
+ten samples) and ends at MV_{k+1}; over (t_k, t_k+1] the process sees the MV the valve held,
+MV_k, delayed by the dead time, and is integrated exactly for an input held over the step
+(zero-order hold). A master whose step is coarser than Ts thus holds OP for several samples:
+the valve can stick in mid-step, which it could not with one sample per step.
 """
 
 from dataclasses import dataclass
@@ -11,7 +14,7 @@ import math
 
 import numpy as np
 
-from .importers import VR_FD, VR_FS, VR_MODEL, VR_MV, VR_OP, fmpy_slave
+from .importers import VR_FD, VR_FS, VR_MODEL, VR_MV, VR_OP, VR_TS, fmpy_slave
 from .reference import RevisedValve
 
 
@@ -23,6 +26,7 @@ class Loop:
     kc: float = 1.0            # controller gain
     ti: float = 5.0            # integral time, s
     h: float = 0.1             # communication step, s
+    ts: float = 0.01           # the valve's sample period (the FMU's default), s
     # From 40 % to 53 %: the rough valve (fs = 50.42) can only break away from a stem position
     # more than fs from one end of OP's 0-100 % range, so the loop must work away from 50 %.
     start: float = 40.0        # steady state before the set-point step, %
@@ -34,12 +38,12 @@ class Loop:
 class FmuValve:
     """The packaged FMU in fmpy, one doStep per call."""
 
-    def __init__(self, op0, fs, fd, h, model=1):
+    def __init__(self, op0, fs, fd, h, ts, model=1):
         self.slave = fmpy_slave(name="loop-valve")
         self.h, self.t = h, 0.0
         self.slave.setupExperiment(startTime=0.0)
         self.slave.enterInitializationMode()
-        self.slave.setReal([VR_FS, VR_FD, VR_OP], [fs, fd, op0])
+        self.slave.setReal([VR_FS, VR_FD, VR_OP, VR_TS], [fs, fd, op0, ts])
         self.slave.setInteger([VR_MODEL], [model])
         self.slave.exitInitializationMode()
         self.x = self.slave.getReal([VR_MV])[0]
@@ -88,15 +92,33 @@ def simulate(valve, loop=Loop()):
 
 def run_fmu(fs, fd, loop=Loop(), model=1):
     start_op = loop.start / loop.gain
-    valve = FmuValve(start_op, fs, fd, loop.h, model)
+    valve = FmuValve(start_op, fs, fd, loop.h, loop.ts, model)
     try:
         return simulate(valve, loop)
     finally:
         valve.close()
 
 
+class HeldSamples:
+    """A reference valve sampled h / Ts times per communication step with OP held."""
+
+    def __init__(self, valve, samples_per_step):
+        self.valve, self.n = valve, samples_per_step
+
+    @property
+    def x(self):
+        return self.valve.x
+
+    def sample(self, op):
+        for _ in range(self.n):
+            self.valve.sample(op)
+        return self.valve.x
+
+
 def run_reference(fs, fd, loop=Loop()):
-    return simulate(RevisedValve(loop.start / loop.gain, fs, fd), loop)
+    samples_per_step = int(round(loop.h / loop.ts))
+    valve = HeldSamples(RevisedValve(loop.start / loop.gain, fs, fd), samples_per_step)
+    return simulate(valve, loop)
 
 
 def cycle(trace, signal="PV", settle=0.5):

@@ -7,14 +7,14 @@ use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2OK, fmi2StatusKind,
     fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2Terminated, fmi2String, fmi2Type,
-    fmi2Type_fmi2CoSimulation, fmi2ValueReference,
+    fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, fmi2ValueReference,
 };
 
 use super::component::{Component, guard, slice, slice_mut};
 use super::logger::Logger;
 use crate::saved_state;
 use crate::slave::{FmiResult, Slave, StepEvent};
-use crate::state_machine::Call;
+use crate::state_machine::{Call, Interface};
 use crate::variables::{self, FMI_VERSION};
 
 /// A C string argument as text; `None` for NULL.
@@ -79,14 +79,20 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if name.as_deref().is_none_or(str::is_empty) {
             return refuse("instanceName is NULL or empty".into());
         }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return refuse(format!(
-                "fmuType {fmu_type} is not fmi2CoSimulation: StictionValve is a Co-Simulation FMU only"
-            ));
-        }
+        let interface = match fmu_type {
+            t if t == fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+            t if t == fmi2Type_fmi2ModelExchange => Interface::ModelExchange,
+            other => {
+                return refuse(format!(
+                    "fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ));
+            }
+        };
         let expected = variables::guid();
         match guid {
-            Some(g) if g == expected => Component::into_raw(Slave::new(), logger),
+            Some(g) if g == expected => {
+                Component::into_raw(Slave::for_interface(interface), logger)
+            }
             Some(g) => refuse(format!(
                 "GUID {g} does not match this FMU's {expected}: the modelDescription.xml is not this binary's"
             )),
@@ -410,8 +416,8 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) 
         }
         match component.state(state).map(|saved| saved.slave.clone()) {
             Some(saved) => {
-                component.slave.restore(&saved);
-                fmi2Status_fmi2OK
+                let result = component.slave.restore(&saved);
+                component.status(result)
             }
             None => component
                 .fail("fmi2SetFMUstate: FMUstate is NULL or not a live state of this instance"),
@@ -649,7 +655,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 }
 
 /// A step event as a log line.
-fn describe(event: StepEvent) -> String {
+pub(super) fn describe(event: StepEvent) -> String {
     match event {
         StepEvent::Changed {
             time,

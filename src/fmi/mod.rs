@@ -5,3 +5,4 @@
 mod component;
 mod exports;
 mod logger;
+mod model_exchange;

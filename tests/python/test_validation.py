@@ -38,7 +38,9 @@ def test_generation_time_is_a_commit_time_and_the_entries_carry_it(fmu):
     stamp = md.generationDateAndTime
     assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", stamp), stamp
     entry_times = {info.date_time for info in zipfile.ZipFile(fmu).infolist()}
-    assert entry_times == {tuple(int(x) for x in re.split(r"[-T:Z]", stamp)[:6])}
+    *day_and_minute, second = (int(x) for x in re.split(r"[-T:Z]", stamp)[:6])
+    # A zip entry's time has a resolution of two seconds.
+    assert entry_times == {(*day_and_minute, second - second % 2)}
     commit_times = subprocess.run(["git", "log", "--format=%cd",
                                    "--date=format-local:%Y-%m-%dT%H:%M:%SZ"],
                                   capture_output=True, text=True, env={"TZ": "UTC"},
@@ -51,11 +53,13 @@ def test_interface_is_as_specified(fmu):
     md = read_model_description(str(fmu))
     assert md.fmiVersion == "2.0"
     assert md.coSimulation.modelIdentifier == "StictionValve"
-    assert md.modelExchange is None
+    assert md.modelExchange.modelIdentifier == "StictionValve", "one binary, both interfaces"
     variables = {v.name: v for v in md.modelVariables}
     assert variables["OP"].causality == "input" and variables["OP"].unit == "%"
     assert variables["MV"].causality == "output" and variables["MV"].unit == "%"
     assert variables["stuck"].type == "Boolean" and variables["stuck"].variability == "discrete"
+    assert variables["MV"].variability == "discrete", "MV changes only at samples"
+    assert variables["Ts"].start == "0.01" and variables["Ts"].unit == "s"
     assert variables["fs"].start == "32.22" and variables["fs"].min == "0"
     assert variables["fd"].start == "26.72"
     model = variables["model"]

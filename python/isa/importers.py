@@ -91,12 +91,14 @@ def ecos_steps(ops, fs, fd, model, fmu=FMU):
 RUST_IMPORTER = ROOT / "target" / "debug" / "rust-importer"
 
 
-def rust_fmi_steps(ops, fs, fd, model, fmu=FMU):
-    """The workspace's `rust-importer` binary (the rust-fmi `fmi` crate); OPs on stdin."""
+def rust_fmi_steps(ops, fs, fd, model, fmu=FMU, model_exchange=False):
+    """The workspace's `rust-importer` binary (the rust-fmi `fmi` crate); OPs on stdin. In Model
+    Exchange mv[0] is the rest after initialisation and mv[k] the answer to OP k at k Ts."""
     if not RUST_IMPORTER.exists():
         raise FileNotFoundError(f"{RUST_IMPORTER} is missing: run `cargo build -p rust-importer`")
     result = subprocess.run(
-        [str(RUST_IMPORTER), str(fmu), repr(fs), repr(fd), str(int(model))],
+        [str(RUST_IMPORTER), str(fmu), repr(fs), repr(fd), str(int(model))]
+        + (["--model-exchange"] if model_exchange else []),
         input="\n".join(repr(float(op)) for op in ops), capture_output=True, text=True,
         check=True)
     return np.array([float(line) for line in result.stdout.split()])

@@ -1,12 +1,19 @@
-//! `rust-importer FMU FS FD MODEL < ops`: reads one OP per line, drives the FMU through the
-//! `fmi` crate (instantiate, set parameters and the first OP, initialise, then per OP:
-//! set OP, doStep(k h, h), get MV) and prints one MV per line.
+//! `rust-importer FMU FS FD MODEL [--model-exchange] < ops`: reads one OP per line, drives the
+//! FMU through the `fmi` crate and prints one MV per line.
+//!
+//! Co-Simulation (the default): instantiate, set parameters and the first OP, initialise, then
+//! per OP: set OP, doStep(k h, h), get MV; line k answers OP k.
+//! Model Exchange: the same set-up, then the event loop a Modelica tool runs: the first line is
+//! the valve at rest after initialisation; for each further OP it integrates to the FMU's next
+//! time event (k Ts; the FMU has no continuous states), sets the time and OP k, enters Event
+//! Mode, iterates fmi2NewDiscreteStates and prints MV, the answer to OP(k Ts).
 
 use std::error::Error;
 use std::io::{BufRead, Write};
 
+use fmi::EventFlags;
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common};
+use fmi::fmi2::instance::{CoSimulation, Common, ModelExchange};
 use fmi::import;
 
 const STEP: f64 = 0.01;
@@ -38,13 +45,19 @@ fn main() -> Result<(), Box<dyn Error>> {
     let first = *ops.first().ok_or("no OP values on standard input")?;
 
     let fmu: Fmi2Import = import::from_path(path)?;
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    if args.iter().any(|a| a == "--model-exchange") {
+        for mv in model_exchange(&fmu, fs, fd, model, &ops)? {
+            writeln!(out, "{mv:?}")?;
+        }
+        return Ok(());
+    }
     let mut valve = fmu.instantiate_cs("valve", false, false)?;
     valve.setup_experiment(None, 0.0, None)?;
     valve.enter_initialization_mode()?;
     valve.set_real(&[VR_FS, VR_FD, VR_OP], &[fs, fd, first])?;
     valve.set_integer(&[VR_MODEL], &[model])?;
     valve.exit_initialization_mode()?;
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let mut mv = [0.0];
     for (k, op) in ops.iter().enumerate() {
         valve.set_real(&[VR_OP], &[*op])?;
@@ -54,4 +67,53 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     valve.terminate()?;
     Ok(())
+}
+
+/// Event iteration until the FMU needs no more; returns the next time event.
+fn settle_events(
+    valve: &mut impl ModelExchange,
+    flags: &mut EventFlags,
+) -> Result<f64, Box<dyn Error>> {
+    loop {
+        flags.reset();
+        valve.new_discrete_states(flags)?;
+        if !flags.discrete_states_need_update {
+            return flags
+                .next_event_time
+                .ok_or_else(|| "the FMU announces no next time event".into());
+        }
+    }
+}
+
+fn model_exchange(
+    fmu: &Fmi2Import,
+    fs: f64,
+    fd: f64,
+    model: i32,
+    ops: &[f64],
+) -> Result<Vec<f64>, Box<dyn Error>> {
+    let mut valve = fmu.instantiate_me("valve", false, false)?;
+    valve.setup_experiment(None, 0.0, None)?;
+    valve.enter_initialization_mode()?;
+    valve.set_real(&[VR_FS, VR_FD, VR_OP], &[fs, fd, ops[0]])?;
+    valve.set_integer(&[VR_MODEL], &[model])?;
+    valve.exit_initialization_mode()?;
+    let mut flags = EventFlags::default();
+    let mut next_event = settle_events(&mut valve, &mut flags)?;
+    valve.enter_continuous_time_mode()?;
+    let mut mv = [0.0];
+    valve.get_real(&[VR_MV], &mut mv)?;
+    let mut answers = vec![mv[0]];
+    for op in &ops[1..] {
+        // No states to integrate: straight to the event, as an integrator would stop there.
+        valve.set_time(next_event)?;
+        valve.set_real(&[VR_OP], &[*op])?;
+        valve.enter_event_mode()?;
+        next_event = settle_events(&mut valve, &mut flags)?;
+        valve.get_real(&[VR_MV], &mut mv)?;
+        answers.push(mv[0]);
+        valve.enter_continuous_time_mode()?;
+    }
+    valve.terminate()?;
+    Ok(answers)
 }

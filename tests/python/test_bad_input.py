@@ -9,6 +9,7 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.logging import addLoggerProxy
 from fmpy.fmi2 import (
+    FMU2Model,
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
     fmi2CallbackFreeMemoryTYPE,
@@ -26,9 +27,9 @@ libc.free.argtypes = [ctypes.c_void_p]
 
 
 class Valve:
-    """One fmpy FMU2Slave with a logger that keeps every message."""
+    """One fmpy FMU2Slave (or FMU2Model) with a logger that keeps every message."""
 
-    def __init__(self, fmu, guid=None):
+    def __init__(self, fmu, guid=None, model_exchange=False):
         md = read_model_description(str(fmu))
         self.messages = []
         self.instances = set()
@@ -43,8 +44,9 @@ class Valve:
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(libc.free)
         # The FMU passes its text as the argument of "%s"; fmpy's native proxy formats it.
         addLoggerProxy(ctypes.byref(self.callbacks))
-        self.slave = FMU2Slave(guid=guid or md.guid, unzipDirectory=extract(str(fmu)),
-                               modelIdentifier="StictionValve", instanceName="valve")
+        kind = FMU2Model if model_exchange else FMU2Slave
+        self.slave = kind(guid=guid or md.guid, unzipDirectory=extract(str(fmu)),
+                          modelIdentifier="StictionValve", instanceName="valve")
 
     def raw(self, name, *args):
         return self.slave._functions[name](self.slave.component, *args)

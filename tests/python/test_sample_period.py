@@ -1,19 +1,26 @@
-"""The sample period Ts in fmpy: with Ts = 0.01 s, an OP that the master describes exactly
-(a staircase held between steps, or a piecewise-linear ramp given with its derivative) gives the
-same MV at the sample instants whether the master steps 0.001 s, 0.01 s, 0.1 s or unevenly, and
-that MV is the plain-Python reference fed with OP at the instants n Ts."""
+"""The sample period Ts in fmpy, at its default (0.01 s; nothing here sets it): an OP that the
+master describes exactly (a staircase held between steps, or a piecewise-linear ramp given with
+its derivative) gives the same MV at the sample instants whether the master steps 0.001 s,
+0.01 s, 0.1 s or unevenly, with its time accumulated step by step (t += h, which drifts from
+the exact multiples), and that MV is the plain-Python reference fed with OP at the instants
+n Ts."""
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
 
 from isa import reference, suite
 from isa.importers import VR_FD, VR_FS, VR_MV, VR_OP, fmpy_slave
 from isa.simulate import FMU
 
-TS = 0.01
+TS = 0.01  # the FMU's default sample period (checked below)
 VR_TS = 7
 STOP = 10.0
+
+
+def test_the_default_sample_period_is_ten_milliseconds(fmu):
+    ts = next(v for v in read_model_description(str(fmu)).modelVariables if v.name == "Ts")
+    assert float(ts.start) == TS
 DYNAMIC_KINKS = ([0.0, 4.0, 5.0, 9.0, 10.0], [0.0, 100.0, 100.0, 0.0, 0.0])
 
 
@@ -36,7 +43,7 @@ def fmpy_run(signal, h, fs, fd):
     """fmpy's own master: records after every step of h, OP from the table, held over a step."""
     result = simulate_fmu(
         str(FMU), start_time=0.0, stop_time=STOP, output_interval=h, input=signal,
-        start_values={"fs": fs, "fd": fd, "Ts": TS}, output=["MV"])
+        start_values={"fs": fs, "fd": fd}, output=["MV"])
     return result["time"], result["MV"]
 
 
@@ -52,12 +59,13 @@ UNEVEN = (0.03, 0.05, 0.02)
 
 def stepped_run(op, slope, fs, fd, steps):
     """A hand-written fmpy FMU2Slave master taking the steps in turn (each cycle ends on a tenth)
-    that sets OP and, when `slope` is given, dOP/dt at each communication point."""
+    that sets OP and, when `slope` is given, dOP/dt at each communication point. Its time is
+    the running sum of its steps: after 10 s of 0.001 s steps it is off 10.0 by rounding."""
     slave = fmpy_slave()
     try:
         slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()
-        slave.setReal([VR_FS, VR_FD, VR_TS, VR_OP], [fs, fd, TS, float(op(0.0))])
+        slave.setReal([VR_FS, VR_FD, VR_OP], [fs, fd, float(op(0.0))])
         slave.exitInitializationMode()
         t, k, recorded = 0.0, 0, {}
         while t < STOP - 1e-9:
@@ -117,7 +125,7 @@ def test_an_hour_in_one_step_with_op_held(fmu):
     try:
         slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()
-        slave.setReal([VR_FS, VR_FD, VR_TS, VR_OP], [valve.fs, valve.fd, TS, 10.0])
+        slave.setReal([VR_FS, VR_FD, VR_OP], [valve.fs, valve.fd, 10.0])
         slave.exitInitializationMode()
         slave.setReal([VR_OP], [60.0])
         slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=3600.0)

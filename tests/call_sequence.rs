@@ -1,13 +1,16 @@
 //! A bounded random call-sequence fuzzer through the C API: thousands of calls in random order
-//! with random arguments. Whatever the order, no call may crash, panic (fmi2Fatal) or return
-//! anything but OK, Error or Discard, and MV stays a finite number within its range.
+//! with random arguments, to Co-Simulation and Model Exchange instances alike (each gets the
+//! other interface's calls too). Whatever the order, no call may crash, panic (fmi2Fatal) or
+//! return anything but OK, Error or Discard, and MV stays a finite number within its range.
 
 mod common;
 
 use std::ptr;
 
 use common::*;
-use fmi_sys::fmi2::fmi2FMUstate;
+use fmi_sys::fmi2::{
+    fmi2EventInfo, fmi2FMUstate, fmi2Type, fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange,
+};
 
 /// xorshift64*: deterministic, so a failure replays from its seed.
 struct Rng(u64);
@@ -41,15 +44,21 @@ impl Rng {
     }
 }
 
-fn fuzz(seed: u64, calls: usize) {
+/// Returns how many calls succeeded that only a running instance accepts (steps, events), so
+/// a test can see that the fuzzer got past initialisation.
+fn fuzz(seed: u64, calls: usize, fmu_type: fmi2Type) -> usize {
     let fmu = load();
     let mut rng = Rng(seed | 1);
-    let valve = Instance::new(&fmu, &format!("fuzz-{seed}"));
+    let name = format!("fuzz-{fmu_type}-{seed}");
+    let valve = Instance::try_new(&fmu, &name, fmu_type, &guid(), false).expect("instantiates");
     let mut states: Vec<fmi2FMUstate> = Vec::new();
     let mut time = 0.0;
+    // Model Exchange: the next time event the FMU announced.
+    let mut next_event = 0.01;
+    let mut running_calls = 0;
     for _ in 0..calls {
         let vr = [1, 2, 3, 4, 5, 6, 7, 0, 99][rng.below(9) as usize];
-        let status = match rng.below(17) {
+        let status = match rng.below(23) {
             // SAFETY: every call gets a live instance and valid or NULL-with-zero arrays.
             0 => unsafe { fmu.fmi2SetupExperiment(valve.c, 0, 0.0, time, 0, 0.0) },
             1 => unsafe { fmu.fmi2EnterInitializationMode(valve.c) },
@@ -63,6 +72,7 @@ fn fuzz(seed: u64, calls: usize) {
                 let status = valve.step(t, h);
                 if status == OK {
                     time = t + h;
+                    running_calls += 1;
                 }
                 status
             }
@@ -71,6 +81,7 @@ fn fuzz(seed: u64, calls: usize) {
             10 => unsafe { fmu.fmi2Terminate(valve.c) },
             11 => {
                 time = 0.0;
+                next_event = 0.01;
                 unsafe { fmu.fmi2Reset(valve.c) }
             }
             12 => {
@@ -115,6 +126,37 @@ fn fuzz(seed: u64, calls: usize) {
                 let (order, slope) = (rng.below(3) as i32, rng.real());
                 unsafe { fmu.fmi2SetRealInputDerivatives(valve.c, &vr, 1, &order, &slope) }
             }
+            17 => {
+                // Mostly the announced event, sometimes anything.
+                let t = if rng.below(4) == 0 { rng.real() } else { next_event };
+                unsafe { fmu.fmi2SetTime(valve.c, t) }
+            }
+            18 => unsafe { fmu.fmi2EnterEventMode(valve.c) },
+            19 => {
+                let mut info = fmi2EventInfo::default();
+                let status = unsafe { fmu.fmi2NewDiscreteStates(valve.c, &mut info) };
+                if status == OK {
+                    assert!(info.nextEventTimeDefined != 0, "seed {seed}: no next event");
+                    next_event = info.nextEventTime;
+                    running_calls += 1;
+                }
+                status
+            }
+            20 => unsafe { fmu.fmi2EnterContinuousTimeMode(valve.c) },
+            21 => {
+                let (mut enter, mut terminate) = (0, 0);
+                unsafe { fmu.fmi2CompletedIntegratorStep(valve.c, 1, &mut enter, &mut terminate) }
+            }
+            22 => {
+                // No continuous states: zero elements are fine, one is refused.
+                let mut x = [0.0];
+                let n = rng.below(2) as usize;
+                match rng.below(3) {
+                    0 => unsafe { fmu.fmi2GetDerivatives(valve.c, x.as_mut_ptr(), n) },
+                    1 => unsafe { fmu.fmi2SetContinuousStates(valve.c, x.as_ptr(), n) },
+                    _ => unsafe { fmu.fmi2GetEventIndicators(valve.c, x.as_mut_ptr(), n) },
+                }
+            }
             _ => {
                 let on = rng.below(2) as i32;
                 unsafe { fmu.fmi2SetDebugLogging(valve.c, on, 0, ptr::null()) }
@@ -124,6 +166,28 @@ fn fuzz(seed: u64, calls: usize) {
             [OK, ERROR, DISCARD].contains(&status),
             "seed {seed}: status {status} (FATAL is {FATAL})"
         );
+        // An error leaves the instance in the Error state, where nearly everything is refused:
+        // mostly start again, often straight into a running valve, so that the calls after
+        // initialisation get their share.
+        if status == ERROR && rng.below(4) != 0 {
+            time = 0.0;
+            next_event = 0.01;
+            // SAFETY: a live instance; the calls of a valid initialisation.
+            unsafe {
+                assert_eq!(fmu.fmi2Reset(valve.c), OK, "seed {seed}: reset");
+                if rng.below(2) == 0 {
+                    fmu.fmi2SetupExperiment(valve.c, 0, 0.0, 0.0, 0, 0.0);
+                    fmu.fmi2EnterInitializationMode(valve.c);
+                    valve.set_integers(&[6], &[1 + rng.below(5) as i32]);
+                    fmu.fmi2ExitInitializationMode(valve.c);
+                    if rng.below(2) == 0 {
+                        let mut info = fmi2EventInfo::default();
+                        fmu.fmi2NewDiscreteStates(valve.c, &mut info);
+                        fmu.fmi2EnterContinuousTimeMode(valve.c);
+                    }
+                }
+            }
+        }
         // During initialisation MV is clamp(OP), so only a non-finite OP may show through.
         if let Ok(mv) = valve.get_real(MV) {
             let op = valve.get_real(OP).unwrap_or(f64::NAN);
@@ -137,13 +201,23 @@ fn fuzz(seed: u64, calls: usize) {
         // SAFETY: states from this instance.
         unsafe { fmu.fmi2FreeFMUstate(valve.c, &mut s) };
     }
+    running_calls
 }
 
 #[test]
 fn random_call_sequences_never_crash() {
-    for seed in 1..=40 {
-        fuzz(seed * 7919, 2_000);
-    }
+    let steps: usize = (1..=40)
+        .map(|seed| fuzz(seed * 7919, 2_000, fmi2Type_fmi2CoSimulation))
+        .sum();
+    assert!(steps > 500, "only {steps} steps succeeded");
+}
+
+#[test]
+fn random_model_exchange_call_sequences_never_crash() {
+    let events: usize = (1..=40)
+        .map(|seed| fuzz(seed * 104_729, 2_000, fmi2Type_fmi2ModelExchange))
+        .sum();
+    assert!(events > 500, "only {events} event iterations succeeded");
 }
 
 #[test]

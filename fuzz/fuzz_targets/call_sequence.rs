@@ -1,6 +1,6 @@
 //! Random FMI 2.0 call sequences through the library's own C entry points, in process (so the
-//! fuzzer sees their coverage). Each input byte picks a call; the bytes after it give its
-//! arguments. No call may panic, crash or return a status other than OK, Error or Discard, and
+//! fuzzer sees their coverage). The first byte picks Co-Simulation or Model Exchange; each
+//! further byte picks a call of either interface; the bytes after it give its arguments. No call may panic, crash or return a status other than OK, Error or Discard, and
 //! once initialisation or a step has succeeded MV must be finite (He's model has no input
 //! clamp, so no range). During initialisation MV is clamp(OP), NaN while OP is set to NaN.
 #![no_main]
@@ -62,6 +62,17 @@ unsafe extern "C" {
         n: usize,
         categories: *const fmi2String,
     ) -> fmi2Status;
+    fn fmi2SetTime(c: fmi2Component, t: fmi2Real) -> fmi2Status;
+    fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status;
+    fn fmi2NewDiscreteStates(c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status;
+    fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status;
+    fn fmi2CompletedIntegratorStep(
+        c: fmi2Component,
+        no_prior: fmi2Boolean,
+        enter_event_mode: *mut fmi2Boolean,
+        terminate: *mut fmi2Boolean,
+    ) -> fmi2Status;
+    fn fmi2GetDerivatives(c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status;
 }
 
 struct Bytes<'a>(&'a [u8]);
@@ -95,11 +106,16 @@ fuzz_target!(|data: &[u8]| {
         stepFinished: None,
         componentEnvironment: ptr::null_mut::<c_void>(),
     };
+    let interface = if input.byte() % 2 == 0 {
+        fmi2Type_fmi2CoSimulation
+    } else {
+        fmi2Type_fmi2ModelExchange
+    };
     // SAFETY: valid strings and callbacks that outlive the instance.
     let c = unsafe {
         fmi2Instantiate(
             name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
+            interface,
             guid.as_ptr(),
             ptr::null(),
             &callbacks,
@@ -111,10 +127,11 @@ fuzz_target!(|data: &[u8]| {
     let mut states: Vec<fmi2FMUstate> = Vec::new();
     let mut time = 0.0;
     let mut valve_running = false;
+    let mut next_event = 0.01;
     while !input.0.is_empty() {
         let vr = [1u32, 2, 3, 4, 5, 6, 7, 99][usize::from(input.byte() % 8)];
         // SAFETY: every call gets the live instance and arrays of the length it is told.
-        let call = input.byte() % 15;
+        let call = input.byte() % 21;
         let status = unsafe {
             match call {
                 0 => {
@@ -140,6 +157,7 @@ fuzz_target!(|data: &[u8]| {
                 7 => fmi2Terminate(c),
                 8 => {
                     time = 0.0;
+                    next_event = 0.01;
                     fmi2Reset(c)
                 }
                 9 => {
@@ -173,6 +191,33 @@ fuzz_target!(|data: &[u8]| {
                     let (order, slope) = (i32::from(input.byte() % 3), input.real());
                     fmi2SetRealInputDerivatives(c, &vr, 1, &order, &slope)
                 }
+                15 => {
+                    let t = if input.byte() % 4 == 0 {
+                        input.real()
+                    } else {
+                        next_event
+                    };
+                    fmi2SetTime(c, t)
+                }
+                16 => fmi2EnterEventMode(c),
+                17 => {
+                    let mut info = fmi2EventInfo::default();
+                    let status = fmi2NewDiscreteStates(c, &mut info);
+                    if status == fmi2Status_fmi2OK {
+                        assert!(info.nextEventTimeDefined != 0);
+                        next_event = info.nextEventTime;
+                    }
+                    status
+                }
+                18 => fmi2EnterContinuousTimeMode(c),
+                19 => {
+                    let (mut enter, mut terminate) = (0, 0);
+                    fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate)
+                }
+                20 => {
+                    let mut x = [0.0];
+                    fmi2GetDerivatives(c, x.as_mut_ptr(), usize::from(input.byte() % 2))
+                }
                 _ => fmi2SetDebugLogging(c, i32::from(input.byte() % 2), 0, ptr::null()),
             }
         };
@@ -187,7 +232,7 @@ fuzz_target!(|data: &[u8]| {
         );
         if status == fmi2Status_fmi2OK {
             valve_running = match call {
-                2 | 5 | 6 => true,
+                2 | 5 | 6 | 17 => true,
                 1 | 8 | 10 => false,
                 _ => valve_running,
             };

@@ -128,7 +128,11 @@ fn fuzz(seed: u64, calls: usize, fmu_type: fmi2Type) -> usize {
             }
             17 => {
                 // Mostly the announced event, sometimes anything.
-                let t = if rng.below(4) == 0 { rng.real() } else { next_event };
+                let t = if rng.below(4) == 0 {
+                    rng.real()
+                } else {
+                    next_event
+                };
                 unsafe { fmu.fmi2SetTime(valve.c, t) }
             }
             18 => unsafe { fmu.fmi2EnterEventMode(valve.c) },

@@ -9,7 +9,7 @@ use std::sync::{Mutex, Once};
 
 use fmi_sys::fmi2::{
     Fmi2Binding, fmi2CallbackFunctions, fmi2Component, fmi2Status, fmi2Type,
-    fmi2Type_fmi2CoSimulation,
+    fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange,
 };
 
 pub use fmi_sys::fmi2::{
@@ -171,6 +171,62 @@ impl<'a> Instance<'a> {
         // SAFETY: a live instance.
         assert_eq!(unsafe { fmu.fmi2ExitInitializationMode(instance.c) }, OK);
         instance
+    }
+
+    /// A Model Exchange instance initialised at rest at `op`, in Event Mode at t = 0.
+    pub fn model_exchange(
+        fmu: &'a Fmi2Binding,
+        name: &str,
+        fs: f64,
+        fd: f64,
+        model: i32,
+        op: f64,
+    ) -> Self {
+        let instance = Self::try_new(fmu, name, fmi2Type_fmi2ModelExchange, &guid(), false)
+            .expect("instantiates for Model Exchange");
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!(fmu.fmi2SetupExperiment(instance.c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(fmu.fmi2EnterInitializationMode(instance.c), OK);
+        }
+        assert_eq!(instance.set_reals(&[FS, FD, OP], &[fs, fd, op]), OK);
+        assert_eq!(instance.set_integers(&[MODEL], &[model]), OK);
+        // SAFETY: a live instance.
+        assert_eq!(unsafe { fmu.fmi2ExitInitializationMode(instance.c) }, OK);
+        instance
+    }
+
+    /// Model Exchange: fmi2NewDiscreteStates; the next event time, or the failing status.
+    pub fn new_discrete_states(&self) -> Result<f64, fmi2Status> {
+        let mut info = fmi_sys::fmi2::fmi2EventInfo::default();
+        // SAFETY: a live instance and a writable event info.
+        let status = unsafe { self.fmu.fmi2NewDiscreteStates(self.c, &mut info) };
+        if status != OK {
+            return Err(status);
+        }
+        assert_eq!(
+            info.newDiscreteStatesNeeded, 0,
+            "one iteration settles the valve"
+        );
+        assert_ne!(info.nextEventTimeDefined, 0, "the next sample is announced");
+        Ok(info.nextEventTime)
+    }
+
+    /// Model Exchange, from Continuous-Time Mode: to the event at `t` with `op`, and back.
+    pub fn event(&self, t: f64, op: f64) -> Result<f64, fmi2Status> {
+        // SAFETY: a live instance.
+        unsafe {
+            let status = self.fmu.fmi2SetTime(self.c, t);
+            if status != OK {
+                return Err(status);
+            }
+            assert_eq!(self.set_reals(&[OP], &[op]), OK);
+            assert_eq!(self.fmu.fmi2EnterEventMode(self.c), OK);
+        }
+        let next = self.new_discrete_states()?;
+        // SAFETY: a live instance.
+        assert_eq!(unsafe { self.fmu.fmi2EnterContinuousTimeMode(self.c) }, OK);
+        Ok(next)
     }
 
     pub fn set_reals(&self, vrs: &[u32], values: &[f64]) -> fmi2Status {

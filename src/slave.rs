@@ -1,5 +1,7 @@
-//! The co-simulation slave in safe Rust: parameters, the call sequence, and one valve sample
-//! per communication step. The FMI C layer only translates pointers to and from it.
+//! The valve instance in safe Rust, for either interface and any FMI version: parameters, the
+//! call sequence, the samples of a Co-Simulation step or of a Model Exchange time event. Its
+//! refusals name the variable and the reason; the FMI layer adds the function's name and only
+//! translates pointers to and from it.
 
 use std::fmt;
 
@@ -11,20 +13,21 @@ use crate::variables::{
     Variability, Variable, vr,
 };
 
-/// A rejected call: the message says which call, which variable and why. Nothing was changed.
+/// A refused call: the message says which variable and why (the FMI layer adds the function's
+/// name). Nothing was changed.
 #[derive(Clone, Debug, PartialEq)]
-pub struct FmiError(pub String);
+pub struct Refusal(pub String);
 
-impl fmt::Display for FmiError {
+impl fmt::Display for Refusal {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.0)
     }
 }
 
-pub type FmiResult<T> = Result<T, FmiError>;
+pub type ValveResult<T> = Result<T, Refusal>;
 
-fn error<T>(message: impl Into<String>) -> FmiResult<T> {
-    Err(FmiError(message.into()))
+fn error<T>(message: impl Into<String>) -> ValveResult<T> {
+    Err(Refusal(message.into()))
 }
 
 /// The valve once initialised: validated friction and the chosen model's state.
@@ -110,7 +113,7 @@ pub struct Slave {
     pub(crate) fd: f64,
     pub(crate) model: i32,
     pub(crate) op: f64,
-    /// dOP/dt from fmi2SetRealInputDerivatives, for the next step only.
+    /// dOP/dt as the master gave it (input derivatives), for the next step only.
     pub(crate) op_slope: f64,
     pub(crate) ts: f64,
     pub(crate) time: f64,
@@ -121,7 +124,7 @@ pub struct Slave {
     pub(crate) sampled_until: f64,
 }
 
-/// What fmi2NewDiscreteStates reports: the valve has no continuous states and never asks to
+/// What an event iteration (Model Exchange) reports: the valve has no continuous states and never asks to
 /// iterate or stop, so only the next time event is news.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EventInfo {
@@ -179,14 +182,14 @@ impl Slave {
         self.running.as_ref()
     }
 
-    /// Fails with a message naming the call and the state when the call is out of sequence.
-    pub fn require(&self, call: Call) -> FmiResult<()> {
+    /// Fails with a message naming the state when the call is out of sequence or of the other
+    /// interface (the FMI layer puts the function's name in front).
+    pub fn require(&self, call: Call) -> ValveResult<()> {
         if let Some(interface) = call.interface()
             && interface != self.interface
         {
             return error(format!(
-                "{} is a {interface} function; this instance was instantiated for {}",
-                call.name(),
+                "a {interface} function, but this instance was instantiated for {}",
                 self.interface
             ));
         }
@@ -194,8 +197,7 @@ impl Slave {
             Ok(())
         } else {
             error(format!(
-                "{} is not allowed in state {} (illegal call sequence)",
-                call.name(),
+                "not allowed in state {} (illegal call sequence)",
                 self.state
             ))
         }
@@ -206,26 +208,24 @@ impl Slave {
         self.state = MachineState::Fatal;
     }
 
-    /// After a call returned fmi2Error: everything else is kept as it was, for diagnosis and
-    /// for fmi2SetFMUstate or fmi2Reset to go on from.
+    /// After a refused call: everything else is kept as it was, for diagnosis and for a
+    /// restored FMU state or a reset to go on from.
     pub fn set_error(&mut self) {
         if self.state != MachineState::Fatal {
             self.state = MachineState::Error;
         }
     }
 
-    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> FmiResult<()> {
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> ValveResult<()> {
         self.require(Call::SetupExperiment)?;
         if !start_time.is_finite() {
-            return error(format!(
-                "fmi2SetupExperiment: startTime = {start_time} is not finite"
-            ));
+            return error(format!("startTime = {start_time} is not finite"));
         }
         if let Some(stop) = stop_time
             && !(stop.is_finite() && stop >= start_time)
         {
             return error(format!(
-                "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start_time}"
+                "stopTime = {stop} must be finite and >= startTime = {start_time}"
             ));
         }
         self.time = start_time;
@@ -234,32 +234,29 @@ impl Slave {
         Ok(())
     }
 
-    pub fn enter_initialization_mode(&mut self) -> FmiResult<()> {
+    pub fn enter_initialization_mode(&mut self) -> ValveResult<()> {
         self.require(Call::EnterInitializationMode)?;
         self.state = MachineState::InitializationMode;
         Ok(())
     }
 
     /// Checks every parameter and puts the valve at rest at the initial OP.
-    pub fn exit_initialization_mode(&mut self) -> FmiResult<()> {
+    pub fn exit_initialization_mode(&mut self) -> ValveResult<()> {
         self.require(Call::ExitInitializationMode)?;
-        let friction = Friction::new(self.fs, self.fd)
-            .map_err(|e| FmiError(format!("fmi2ExitInitializationMode: invalid fs/fd: {e}")))?;
+        let friction =
+            Friction::new(self.fs, self.fd).map_err(|e| Refusal(format!("invalid fs/fd: {e}")))?;
         let Some(kind) = ModelKind::from_code(self.model) else {
-            return error(format!(
-                "fmi2ExitInitializationMode: model = {} is not a model (1..5)",
-                self.model
-            ));
+            return error(format!("model = {} is not a model (1..5)", self.model));
         };
         if !self.op.is_finite() {
             return error(format!(
-                "fmi2ExitInitializationMode: OP = {} is not finite; the valve cannot rest there",
+                "OP = {} is not finite; the valve cannot rest there",
                 self.op
             ));
         }
         if self.interface == Interface::ModelExchange && self.ts <= 0.0 {
             return error(format!(
-                "fmi2ExitInitializationMode: Ts = {} has no meaning in Model Exchange (there are \
+                "Ts = {} has no meaning in Model Exchange (there are \
                  no communication steps to sample at): set Ts > 0, the valve's sample period",
                 self.ts
             ));
@@ -276,33 +273,28 @@ impl Slave {
         Ok(())
     }
 
-    pub fn terminate(&mut self) -> FmiResult<()> {
+    pub fn terminate(&mut self) -> ValveResult<()> {
         self.require(Call::Terminate)?;
         self.state = MachineState::Terminated;
         Ok(())
     }
 
     /// Back to the state right after instantiation, with the default parameters.
-    pub fn reset(&mut self) -> FmiResult<()> {
+    pub fn reset(&mut self) -> ValveResult<()> {
         self.require(Call::Reset)?;
         *self = Self::for_interface(self.interface);
         Ok(())
     }
 
     /// Finds a variable and checks that it may be set now.
-    fn settable(&self, call: Call, vr: u32, var_type: VarType) -> FmiResult<&'static Variable> {
+    fn settable(&self, vr: u32, var_type: VarType) -> ValveResult<&'static Variable> {
         let Some(var) = variables::find(vr, var_type) else {
             return error(format!(
-                "{}: unknown value reference {vr} for type {var_type:?}",
-                call.name()
+                "unknown value reference {vr} for type {var_type:?}"
             ));
         };
         match (var.causality, var.variability) {
-            (Causality::Output, _) => error(format!(
-                "{}: {} is an output and cannot be set",
-                call.name(),
-                var.name
-            )),
+            (Causality::Output, _) => error(format!("{} is an output and cannot be set", var.name)),
             (Causality::Parameter, Variability::Fixed)
                 if !matches!(
                     self.state,
@@ -310,34 +302,29 @@ impl Slave {
                 ) =>
             {
                 error(format!(
-                    "{}: {} is a fixed parameter and cannot be set after initialisation (state {})",
-                    call.name(),
-                    var.name,
-                    self.state
+                    "{} is a fixed parameter and cannot be set after initialisation (state {})",
+                    var.name, self.state
                 ))
             }
             _ => Ok(var),
         }
     }
 
-    fn lengths_match(call: Call, vrs: usize, values: usize) -> FmiResult<()> {
+    fn lengths_match(vrs: usize, values: usize) -> ValveResult<()> {
         if vrs == values {
             Ok(())
         } else {
-            error(format!(
-                "{}: {vrs} value references but {values} values",
-                call.name()
-            ))
+            error(format!("{vrs} value references but {values} values"))
         }
     }
 
     /// Sets Reals; all or nothing: a bad entry leaves every variable as it was.
-    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult<()> {
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
         let call = Call::SetReal;
         self.require(call)?;
-        Self::lengths_match(call, vrs.len(), values.len())?;
+        Self::lengths_match(vrs.len(), values.len())?;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let var = self.settable(call, vr, VarType::Real)?;
+            let var = self.settable(vr, VarType::Real)?;
             let valid = match vr {
                 vr::FS | vr::TS => value.is_finite() && value >= 0.0,
                 vr::FD => value.is_finite(),
@@ -346,7 +333,7 @@ impl Slave {
             };
             if !valid {
                 return error(format!(
-                    "fmi2SetReal: {} = {value} is invalid: it must be a finite number{}",
+                    "{} = {value} is invalid: it must be a finite number{}",
                     var.name,
                     if matches!(vr, vr::FS | vr::TS) {
                         " >= 0"
@@ -368,36 +355,31 @@ impl Slave {
         Ok(())
     }
 
-    /// fmi2SetRealInputDerivatives: the first derivative of OP at the current time, which the
+    /// Input derivatives: the first derivative of OP at the current time, which the
     /// next step uses to extrapolate OP to its sample instants (Ts > 0). All or nothing.
     pub fn set_input_derivatives(
         &mut self,
         vrs: &[u32],
         orders: &[i32],
         values: &[f64],
-    ) -> FmiResult<()> {
+    ) -> ValveResult<()> {
         let call = Call::SetRealInputDerivatives;
         self.require(call)?;
-        Self::lengths_match(call, vrs.len(), values.len())?;
-        Self::lengths_match(call, vrs.len(), orders.len())?;
+        Self::lengths_match(vrs.len(), values.len())?;
+        Self::lengths_match(vrs.len(), orders.len())?;
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             if vr != vr::OP {
                 return error(format!(
-                    "{}: value reference {vr} is not OP (1), the only input",
-                    call.name()
+                    "value reference {vr} is not OP (1), the only input"
                 ));
             }
             if order != 1 {
                 return error(format!(
-                    "{}: derivative order {order} of OP is not supported (only 1)",
-                    call.name()
+                    "derivative order {order} of OP is not supported (only 1)"
                 ));
             }
             if !value.is_finite() {
-                return error(format!(
-                    "{}: dOP/dt = {value} is not a finite number",
-                    call.name()
-                ));
+                return error(format!("dOP/dt = {value} is not a finite number"));
             }
         }
         if let Some(&value) = values.last() {
@@ -406,15 +388,15 @@ impl Slave {
         Ok(())
     }
 
-    pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult<()> {
+    pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> ValveResult<()> {
         let call = Call::SetInteger;
         self.require(call)?;
-        Self::lengths_match(call, vrs.len(), values.len())?;
+        Self::lengths_match(vrs.len(), values.len())?;
         for (&vr, &value) in vrs.iter().zip(values) {
-            self.settable(call, vr, VarType::Integer)?;
+            self.settable(vr, VarType::Integer)?;
             if vr == vr::MODEL && ModelKind::from_code(value).is_none() {
                 return error(format!(
-                    "fmi2SetInteger: model = {value} is not a model: 1 revised, 2 twoLayer, \
+                    "model = {value} is not a model: 1 revised, 2 twoLayer, \
                      3 he, 4 kano, 5 choudhury"
                 ));
             }
@@ -427,15 +409,15 @@ impl Slave {
         Ok(())
     }
 
-    pub fn set_booleans(&mut self, vrs: &[u32], values: &[bool]) -> FmiResult<()> {
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &[bool]) -> ValveResult<()> {
         let call = Call::SetBoolean;
         self.require(call)?;
-        Self::lengths_match(call, vrs.len(), values.len())?;
+        Self::lengths_match(vrs.len(), values.len())?;
         // No Boolean is settable: this names the variable or reports the unknown reference.
         match vrs.first() {
             Some(&vr) => {
-                let var = self.settable(call, vr, VarType::Boolean)?;
-                error(format!("fmi2SetBoolean: {} cannot be set", var.name))
+                let var = self.settable(vr, VarType::Boolean)?;
+                error(format!("{} cannot be set", var.name))
             }
             None => Ok(()),
         }
@@ -452,22 +434,21 @@ impl Slave {
         }
     }
 
-    fn known(call: Call, vr: u32, var_type: VarType) -> FmiResult<()> {
+    fn known(vr: u32, var_type: VarType) -> ValveResult<()> {
         match variables::find(vr, var_type) {
             Some(_) => Ok(()),
             None => error(format!(
-                "{}: unknown value reference {vr} for type {var_type:?}",
-                call.name()
+                "unknown value reference {vr} for type {var_type:?}"
             )),
         }
     }
 
-    pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> FmiResult<()> {
+    pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> ValveResult<()> {
         let call = Call::GetReal;
         self.require(call)?;
-        Self::lengths_match(call, vrs.len(), values.len())?;
+        Self::lengths_match(vrs.len(), values.len())?;
         for &vr in vrs {
-            Self::known(call, vr, VarType::Real)?;
+            Self::known(vr, VarType::Real)?;
         }
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             *value = match vr {
@@ -482,23 +463,23 @@ impl Slave {
         Ok(())
     }
 
-    pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> FmiResult<()> {
+    pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> ValveResult<()> {
         let call = Call::GetInteger;
         self.require(call)?;
-        Self::lengths_match(call, vrs.len(), values.len())?;
+        Self::lengths_match(vrs.len(), values.len())?;
         for &vr in vrs {
-            Self::known(call, vr, VarType::Integer)?;
+            Self::known(vr, VarType::Integer)?;
         }
         values.fill(self.model);
         Ok(())
     }
 
-    pub fn get_booleans(&self, vrs: &[u32], values: &mut [bool]) -> FmiResult<()> {
+    pub fn get_booleans(&self, vrs: &[u32], values: &mut [bool]) -> ValveResult<()> {
         let call = Call::GetBoolean;
         self.require(call)?;
-        Self::lengths_match(call, vrs.len(), values.len())?;
+        Self::lengths_match(vrs.len(), values.len())?;
         for &vr in vrs {
-            Self::known(call, vr, VarType::Boolean)?;
+            Self::known(vr, VarType::Boolean)?;
         }
         values.fill(self.output().stuck);
         Ok(())
@@ -513,16 +494,16 @@ impl Slave {
         t: f64,
         h: f64,
         mut on_event: impl FnMut(StepEvent),
-    ) -> FmiResult<()> {
+    ) -> ValveResult<()> {
         self.require(Call::DoStep)?;
         if !(h.is_finite() && h > 0.0) {
             return error(format!(
-                "fmi2DoStep: communicationStepSize = {h} must be a finite number > 0"
+                "communicationStepSize = {h} must be a finite number > 0"
             ));
         }
         if !t.is_finite() || (t - self.time).abs() > time_tolerance(self.time) {
             return error(format!(
-                "fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU's time {}",
+                "currentCommunicationPoint = {t} does not match the FMU's time {}",
                 self.time
             ));
         }
@@ -530,13 +511,13 @@ impl Slave {
             && t + h > stop + time_tolerance(stop)
         {
             return error(format!(
-                "fmi2DoStep: the step to {} passes the stop time {stop} set in fmi2SetupExperiment",
+                "the step to {} passes the stop time {stop} of the experiment",
                 t + h
             ));
         }
         if !self.op.is_finite() {
             return error(format!(
-                "fmi2DoStep: OP = {} at t = {t} is not finite; the valve state is unchanged",
+                "OP = {} at t = {t} is not finite; the valve state is unchanged",
                 self.op
             ));
         }
@@ -546,7 +527,7 @@ impl Slave {
                 Some(samples) => samples,
                 None => {
                     return error(format!(
-                        "fmi2DoStep: the step ({t}, {}] lies too many sample periods Ts = {ts} \
+                        "the step ({t}, {}] lies too many sample periods Ts = {ts} \
                          from 0 for exact sample instants",
                         t + h
                     ));
@@ -558,20 +539,20 @@ impl Slave {
         if slope != 0.0 && ts > 0.0 {
             if !(op + slope * h).is_finite() {
                 return error(format!(
-                    "fmi2DoStep: OP = {op} extrapolated with dOP/dt = {slope} over h = {h} is \
+                    "OP = {op} extrapolated with dOP/dt = {slope} over h = {h} is \
                      not finite"
                 ));
             }
             if samples.end - samples.start > MAX_VARYING_SAMPLES_PER_STEP {
                 return error(format!(
-                    "fmi2DoStep: h = {h} holds {} samples of Ts = {ts} with OP varying, more \
+                    "h = {h} holds {} samples of Ts = {ts} with OP varying, more \
                      than {MAX_VARYING_SAMPLES_PER_STEP}; split the step",
                     samples.end - samples.start
                 ));
             }
         }
         let Some(running) = self.running.as_mut() else {
-            return error("fmi2DoStep: the valve was not initialised");
+            return error("the valve was not initialised");
         };
         let instants = Instants {
             samples,
@@ -587,12 +568,12 @@ impl Slave {
         Ok(())
     }
 
-    /// fmi2SetTime (Model Exchange): the master's time; never back before the last event.
-    pub fn set_time(&mut self, time: f64) -> FmiResult<()> {
+    /// Model Exchange: the master sets the time the master's time; never back before the last event.
+    pub fn set_time(&mut self, time: f64) -> ValveResult<()> {
         self.require(Call::SetTime)?;
         if !time.is_finite() || time < self.sampled_until - time_tolerance(self.sampled_until) {
             return error(format!(
-                "fmi2SetTime: time = {time} must be finite and not before the last event at {}",
+                "time = {time} must be finite and not before the last event at {}",
                 self.sampled_until
             ));
         }
@@ -600,32 +581,31 @@ impl Slave {
         Ok(())
     }
 
-    pub fn enter_event_mode(&mut self) -> FmiResult<()> {
+    pub fn enter_event_mode(&mut self) -> ValveResult<()> {
         self.require(Call::EnterEventMode)?;
         self.state = MachineState::EventMode;
         Ok(())
     }
 
-    pub fn enter_continuous_time_mode(&mut self) -> FmiResult<()> {
+    pub fn enter_continuous_time_mode(&mut self) -> ValveResult<()> {
         self.require(Call::EnterContinuousTimeMode)?;
         self.state = MachineState::ContinuousTimeMode;
         Ok(())
     }
 
-    /// fmi2CompletedIntegratorStep: nothing happens between events.
-    pub fn completed_integrator_step(&mut self) -> FmiResult<()> {
+    /// Model Exchange: an integrator step is done; nothing happens between events.
+    pub fn completed_integrator_step(&mut self) -> ValveResult<()> {
         self.require(Call::CompletedIntegratorStep)
     }
 
     /// The ME functions on continuous states and event indicators, of which the valve has
     /// none: allowed in their states, and only with zero elements.
-    pub fn no_continuous_states(&self, call: Call, n: usize) -> FmiResult<()> {
+    pub fn no_continuous_states(&self, call: Call, n: usize) -> ValveResult<()> {
         self.require(call)?;
         if n != 0 {
             return error(format!(
-                "{}: {n} elements asked for, but StictionValve has no continuous states and no \
-                 event indicators",
-                call.name()
+                "{n} elements asked for, but StictionValve has no continuous states and no \
+                 event indicators"
             ));
         }
         Ok(())
@@ -636,29 +616,29 @@ impl Slave {
         next_instant_after(self.time, self.ts)
     }
 
-    /// fmi2NewDiscreteStates (Model Exchange): takes the sample instants up to the current
+    /// Model Exchange's event iteration: takes the sample instants up to the current
     /// time with the OP set now (normally exactly one, the time event the master stopped at)
     /// and reports the next time event. A non-finite OP fails and changes nothing.
     pub fn new_discrete_states(
         &mut self,
         mut on_event: impl FnMut(StepEvent),
-    ) -> FmiResult<EventInfo> {
+    ) -> ValveResult<EventInfo> {
         self.require(Call::NewDiscreteStates)?;
         let (from, to, ts, op) = (self.sampled_until, self.time, self.ts, self.op);
         let Some(samples) = samples_in(from, to - from, ts) else {
             return error(format!(
-                "fmi2NewDiscreteStates: t = {to} lies too many sample periods Ts = {ts} from 0 \
+                "t = {to} lies too many sample periods Ts = {ts} from 0 \
                  for exact sample instants"
             ));
         };
         if !samples.is_empty() && !op.is_finite() {
             return error(format!(
-                "fmi2NewDiscreteStates: OP = {op} at t = {to} is not finite; the valve state is \
+                "OP = {op} at t = {to} is not finite; the valve state is \
                  unchanged"
             ));
         }
         let Some(running) = self.running.as_mut() else {
-            return error("fmi2NewDiscreteStates: the valve was not initialised");
+            return error("the valve was not initialised");
         };
         let instants = Instants {
             samples,
@@ -681,10 +661,10 @@ impl Slave {
 
     /// Puts a snapshot back; the machine state comes with it. A state of the other interface
     /// is refused: its machine states mean nothing here.
-    pub fn restore(&mut self, snapshot: &Slave) -> FmiResult<()> {
+    pub fn restore(&mut self, snapshot: &Slave) -> ValveResult<()> {
         if snapshot.interface != self.interface {
             return error(format!(
-                "fmi2SetFMUstate: the state was saved by a {} instance; this one is {}",
+                "the state was saved by a {} instance; this one is {}",
                 snapshot.interface, self.interface
             ));
         }

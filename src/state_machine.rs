@@ -45,11 +45,11 @@ pub enum MachineState {
     /// Model Exchange: the master integrates (this FMU has no continuous states).
     ContinuousTimeMode,
     Terminated,
-    /// A call returned fmi2Error (FMI 2.0 section 2.1.3): the simulation cannot go on until
-    /// fmi2SetFMUstate restores an earlier state or fmi2Reset starts again; outputs stay
+    /// A call was refused with an error: the simulation cannot go on until an earlier FMU
+    /// state is restored or the instance is reset; outputs stay
     /// readable for diagnosis.
     Error,
-    /// A panic was caught inside the FMU: only fmi2FreeInstance is allowed.
+    /// A panic was caught inside the FMU: only freeing the instance is allowed.
     Fatal,
 }
 
@@ -92,6 +92,7 @@ impl fmt::Display for MachineState {
 /// The FMI functions whose use depends on the state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
+    Instantiate,
     SetDebugLogging,
     SetupExperiment,
     EnterInitializationMode,
@@ -131,44 +132,86 @@ pub enum Call {
 }
 
 impl Call {
+    pub const ALL: [Call; 37] = [
+        Call::Instantiate,
+        Call::SetDebugLogging,
+        Call::SetupExperiment,
+        Call::EnterInitializationMode,
+        Call::ExitInitializationMode,
+        Call::Terminate,
+        Call::Reset,
+        Call::GetReal,
+        Call::GetInteger,
+        Call::GetBoolean,
+        Call::GetString,
+        Call::SetReal,
+        Call::SetInteger,
+        Call::SetBoolean,
+        Call::SetString,
+        Call::GetFmuState,
+        Call::SetFmuState,
+        Call::FreeFmuState,
+        Call::SerializedFmuStateSize,
+        Call::SerializeFmuState,
+        Call::DeSerializeFmuState,
+        Call::GetDirectionalDerivative,
+        Call::SetRealInputDerivatives,
+        Call::GetRealOutputDerivatives,
+        Call::DoStep,
+        Call::CancelStep,
+        Call::GetStatus,
+        Call::EnterEventMode,
+        Call::NewDiscreteStates,
+        Call::EnterContinuousTimeMode,
+        Call::CompletedIntegratorStep,
+        Call::SetTime,
+        Call::SetContinuousStates,
+        Call::GetDerivatives,
+        Call::GetEventIndicators,
+        Call::GetContinuousStates,
+        Call::GetNominalsOfContinuousStates,
+    ];
+
+    /// The function's name without an FMI version's prefix (the FMI layers add theirs).
     pub fn name(self) -> &'static str {
         match self {
-            Self::SetDebugLogging => "fmi2SetDebugLogging",
-            Self::SetupExperiment => "fmi2SetupExperiment",
-            Self::EnterInitializationMode => "fmi2EnterInitializationMode",
-            Self::ExitInitializationMode => "fmi2ExitInitializationMode",
-            Self::Terminate => "fmi2Terminate",
-            Self::Reset => "fmi2Reset",
-            Self::GetReal => "fmi2GetReal",
-            Self::GetInteger => "fmi2GetInteger",
-            Self::GetBoolean => "fmi2GetBoolean",
-            Self::GetString => "fmi2GetString",
-            Self::SetReal => "fmi2SetReal",
-            Self::SetInteger => "fmi2SetInteger",
-            Self::SetBoolean => "fmi2SetBoolean",
-            Self::SetString => "fmi2SetString",
-            Self::GetFmuState => "fmi2GetFMUstate",
-            Self::SetFmuState => "fmi2SetFMUstate",
-            Self::FreeFmuState => "fmi2FreeFMUstate",
-            Self::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
-            Self::SerializeFmuState => "fmi2SerializeFMUstate",
-            Self::DeSerializeFmuState => "fmi2DeSerializeFMUstate",
-            Self::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Self::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Self::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            Self::DoStep => "fmi2DoStep",
-            Self::CancelStep => "fmi2CancelStep",
-            Self::GetStatus => "fmi2GetStatus",
-            Self::EnterEventMode => "fmi2EnterEventMode",
-            Self::NewDiscreteStates => "fmi2NewDiscreteStates",
-            Self::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
-            Self::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
-            Self::SetTime => "fmi2SetTime",
-            Self::SetContinuousStates => "fmi2SetContinuousStates",
-            Self::GetDerivatives => "fmi2GetDerivatives",
-            Self::GetEventIndicators => "fmi2GetEventIndicators",
-            Self::GetContinuousStates => "fmi2GetContinuousStates",
-            Self::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
+            Self::Instantiate => "Instantiate",
+            Self::SetDebugLogging => "SetDebugLogging",
+            Self::SetupExperiment => "SetupExperiment",
+            Self::EnterInitializationMode => "EnterInitializationMode",
+            Self::ExitInitializationMode => "ExitInitializationMode",
+            Self::Terminate => "Terminate",
+            Self::Reset => "Reset",
+            Self::GetReal => "GetReal",
+            Self::GetInteger => "GetInteger",
+            Self::GetBoolean => "GetBoolean",
+            Self::GetString => "GetString",
+            Self::SetReal => "SetReal",
+            Self::SetInteger => "SetInteger",
+            Self::SetBoolean => "SetBoolean",
+            Self::SetString => "SetString",
+            Self::GetFmuState => "GetFMUstate",
+            Self::SetFmuState => "SetFMUstate",
+            Self::FreeFmuState => "FreeFMUstate",
+            Self::SerializedFmuStateSize => "SerializedFMUstateSize",
+            Self::SerializeFmuState => "SerializeFMUstate",
+            Self::DeSerializeFmuState => "DeSerializeFMUstate",
+            Self::GetDirectionalDerivative => "GetDirectionalDerivative",
+            Self::SetRealInputDerivatives => "SetRealInputDerivatives",
+            Self::GetRealOutputDerivatives => "GetRealOutputDerivatives",
+            Self::DoStep => "DoStep",
+            Self::CancelStep => "CancelStep",
+            Self::GetStatus => "GetStatus",
+            Self::EnterEventMode => "EnterEventMode",
+            Self::NewDiscreteStates => "NewDiscreteStates",
+            Self::EnterContinuousTimeMode => "EnterContinuousTimeMode",
+            Self::CompletedIntegratorStep => "CompletedIntegratorStep",
+            Self::SetTime => "SetTime",
+            Self::SetContinuousStates => "SetContinuousStates",
+            Self::GetDerivatives => "GetDerivatives",
+            Self::GetEventIndicators => "GetEventIndicators",
+            Self::GetContinuousStates => "GetContinuousStates",
+            Self::GetNominalsOfContinuousStates => "GetNominalsOfContinuousStates",
         }
     }
 
@@ -202,6 +245,8 @@ impl Call {
         use MachineState::*;
         let running = matches!(state, StepComplete | EventMode | ContinuousTimeMode);
         match self {
+            // On an existing instance, never: instances are made by the FMI layer.
+            Self::Instantiate => false,
             Self::SetupExperiment | Self::EnterInitializationMode => state == Instantiated,
             Self::ExitInitializationMode => state == InitializationMode,
             Self::Terminate => running,

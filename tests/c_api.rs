@@ -359,10 +359,10 @@ fn wrong_call_order_is_an_error_naming_function_and_state() {
     // SAFETY: a live instance throughout.
     let reset = || assert_eq!(unsafe { fmu.fmi2Reset(valve.c) }, OK);
     assert_eq!(valve.step(0.0, 0.01), ERROR);
-    assert!(valve.logged("fmi2DoStep is not allowed in state Instantiated"));
+    assert!(valve.logged("fmi2DoStep: not allowed in state Instantiated"));
     reset();
     assert_eq!(valve.get_real(MV), Err(ERROR));
-    assert!(valve.logged("fmi2GetReal is not allowed in state Instantiated"));
+    assert!(valve.logged("fmi2GetReal: not allowed in state Instantiated"));
     reset();
     // SAFETY: a live instance.
     unsafe {
@@ -373,17 +373,17 @@ fn wrong_call_order_is_an_error_naming_function_and_state() {
         assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), OK);
         assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), ERROR);
         assert!(
-            valve.logged("fmi2EnterInitializationMode is not allowed in state InitializationMode")
+            valve.logged("fmi2EnterInitializationMode: not allowed in state InitializationMode")
         );
         reset();
         assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), OK);
         assert_eq!(fmu.fmi2ExitInitializationMode(valve.c), OK);
         assert_eq!(fmu.fmi2Terminate(valve.c), OK);
         assert_eq!(fmu.fmi2DoStep(valve.c, 0.0, 0.01, 0), ERROR);
-        assert!(valve.logged("fmi2DoStep is not allowed in state Terminated"));
+        assert!(valve.logged("fmi2DoStep: not allowed in state Terminated"));
         // In the Error state only diagnosis and recovery are allowed.
         assert_eq!(fmu.fmi2Terminate(valve.c), ERROR);
-        assert!(valve.logged("fmi2Terminate is not allowed in state Error"));
+        assert!(valve.logged("fmi2Terminate: not allowed in state Error"));
         reset();
         assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), OK);
     }

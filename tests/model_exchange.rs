@@ -101,12 +101,12 @@ fn model_exchange_refuses_what_does_not_belong() {
     // Co-Simulation's calls are refused by name.
     let valve = Instance::model_exchange(&fmu, "me-refusals-4", 4.0, 3.0, 1, 50.0);
     assert_eq!(valve.step(0.0, 0.01), ERROR);
-    assert!(valve.logged("fmi2DoStep is a Co-Simulation function"));
+    assert!(valve.logged("fmi2DoStep: a Co-Simulation function"));
     // And a Co-Simulation instance refuses Model Exchange's.
     let cs = Instance::running(&fmu, "cs-refuses-me", 4.0, 3.0, 1, 50.0);
     // SAFETY: a live instance.
     assert_eq!(unsafe { fmu.fmi2SetTime(cs.c, 0.01) }, ERROR);
-    assert!(cs.logged("fmi2SetTime is a Model Exchange function"));
+    assert!(cs.logged("fmi2SetTime: a Model Exchange function"));
 }
 
 #[test]

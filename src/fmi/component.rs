@@ -9,7 +9,8 @@ use fmi_sys::fmi2::{
 };
 
 use super::logger::Logger;
-use crate::slave::{FmiResult, Slave};
+use super::names::fmi2_name;
+use crate::slave::{Slave, ValveResult};
 use crate::state_machine::Call;
 
 /// Marks live instances, so a stale or foreign pointer is refused instead of used.
@@ -20,6 +21,8 @@ pub struct Component {
     magic: u64,
     pub slave: Slave,
     pub logger: Logger,
+    /// The call being served: its FMI 2.0 name goes in front of every message.
+    call: Call,
     /// The FMU states this instance made and has not freed. A state pointer is looked up here
     /// before it is touched, so a stale, foreign or misplaced pointer (fmusim 0.0.39 passes the
     /// state itself to fmi2FreeFMUstate, not its address) is refused without being read.
@@ -36,6 +39,7 @@ impl Component {
             magic: COMPONENT_MAGIC,
             slave,
             logger,
+            call: Call::Instantiate,
             states: Vec::new(),
         })) as fmi2Component
     }
@@ -71,7 +75,7 @@ impl Component {
     }
 
     /// Logs the outcome of a call and turns it into a status.
-    pub fn status(&mut self, result: FmiResult<()>) -> fmi2Status {
+    pub fn status(&mut self, result: ValveResult<()>) -> fmi2Status {
         match result {
             Ok(()) => fmi2Status_fmi2OK,
             Err(e) => self.fail(&e.0),
@@ -83,7 +87,8 @@ impl Component {
     /// fmi2Error. The valve's state itself is untouched.
     pub fn fail(&mut self, message: &str) -> fmi2Status {
         self.slave.set_error();
-        self.logger.error(message);
+        self.logger
+            .error(&format!("{}: {message}", fmi2_name(self.call)));
         fmi2Status_fmi2Error
     }
 }
@@ -140,7 +145,9 @@ impl Drop for Component {
     }
 }
 
-/// Runs an entry point's body on a checked instance; a panic becomes fmi2Fatal and leaves the
+/// Runs an entry point's body on a checked instance: NULL or foreign pointers are refused, the
+/// call sequence is checked first (so no body runs out of sequence), every message the body
+/// logs is prefixed with the function's name, and a panic becomes fmi2Fatal and leaves the
 /// instance in the Fatal state, where only fmi2FreeInstance is allowed.
 pub fn guard(
     c: fmi2Component,
@@ -151,13 +158,17 @@ pub fn guard(
     let Some(component) = (unsafe { Component::from_raw(c) }) else {
         return fmi2Status_fmi2Error;
     };
+    component.call = call;
+    if let Err(refusal) = component.slave.require(call) {
+        return component.fail(&refusal.0);
+    }
     match catch_unwind(AssertUnwindSafe(|| body(&mut *component))) {
         Ok(status) => status,
         Err(_) => {
             component.slave.set_fatal();
             component.logger.fatal(&format!(
                 "{}: internal error (a bug in StictionValve); the instance can only be freed",
-                call.name()
+                fmi2_name(call)
             ));
             fmi2Status_fmi2Fatal
         }

@@ -12,8 +12,9 @@ use fmi_sys::fmi2::{
 
 use super::component::{Component, guard, slice, slice_mut};
 use super::logger::Logger;
+use super::names::fmi2_name;
 use crate::saved_state;
-use crate::slave::{FmiResult, Slave, StepEvent};
+use crate::slave::{Slave, StepEvent, ValveResult};
 use crate::state_machine::{Call, Interface};
 use crate::variables::{self, FMI_VERSION};
 
@@ -30,8 +31,8 @@ unsafe fn text(s: fmi2String) -> Option<String> {
     }
 }
 
-fn null_argument(component: &mut Component, call: Call, what: &str) -> fmi2Status {
-    component.fail(&format!("{}: {what} is a NULL pointer", call.name()))
+fn null_argument(component: &mut Component, what: &str) -> fmi2Status {
+    component.fail(&format!("{what} is a NULL pointer"))
 }
 
 #[unsafe(no_mangle)]
@@ -70,7 +71,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             logging_on != 0,
         );
         let refuse = |message: String| {
-            logger.error(&format!("fmi2Instantiate: {message}"));
+            logger.error(&format!("{}: {message}", fmi2_name(Call::Instantiate)));
             std::ptr::null_mut()
         };
         if functions.is_none() {
@@ -124,21 +125,18 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     let call = Call::SetDebugLogging;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.require(call) {
-            return component.status(Err(e));
-        }
         // SAFETY: an array of n_categories strings, or NULL.
         let Some(raw) = (unsafe { slice(categories, n_categories) }) else {
-            return null_argument(component, call, "categories");
+            return null_argument(component, "categories");
         };
         // SAFETY: each entry is NULL or NUL-terminated.
         let names: Option<Vec<String>> = raw.iter().map(|&s| unsafe { text(s) }).collect();
         let Some(names) = names else {
-            return null_argument(component, call, "a category name");
+            return null_argument(component, "a category name");
         };
         match component.logger.set_categories(logging_on != 0, &names) {
             Ok(()) => fmi2Status_fmi2OK,
-            Err(e) => component.fail(&format!("{}: {e}", call.name())),
+            Err(e) => component.fail(&e),
         }
     })
 }
@@ -233,7 +231,7 @@ macro_rules! get_set {
                 let (Some(vrs), Some(out)) =
                     (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
                 else {
-                    return null_argument(component, $get_call, "vr or value");
+                    return null_argument(component, "vr or value");
                 };
                 let result = $slave_get(&component.slave, vrs, out);
                 component.status(result)
@@ -254,7 +252,7 @@ macro_rules! get_set {
                 let (Some(vrs), Some(input)) =
                     (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) })
                 else {
-                    return null_argument(component, $set_call, "vr or value");
+                    return null_argument(component, "vr or value");
                 };
                 let result = $slave_set(&mut component.slave, vrs, input);
                 component.status(result)
@@ -292,7 +290,7 @@ get_set!(
 );
 
 /// fmi2Boolean is a C int; the slave speaks `bool`. Outputs are written only on success.
-fn get_c_booleans(slave: &Slave, vrs: &[u32], out: &mut [fmi2Boolean]) -> FmiResult<()> {
+fn get_c_booleans(slave: &Slave, vrs: &[u32], out: &mut [fmi2Boolean]) -> ValveResult<()> {
     let mut values = vec![false; out.len()];
     slave.get_booleans(vrs, &mut values)?;
     for (o, v) in out.iter_mut().zip(values) {
@@ -301,21 +299,13 @@ fn get_c_booleans(slave: &Slave, vrs: &[u32], out: &mut [fmi2Boolean]) -> FmiRes
     Ok(())
 }
 
-fn set_c_booleans(slave: &mut Slave, vrs: &[u32], input: &[fmi2Boolean]) -> FmiResult<()> {
+fn set_c_booleans(slave: &mut Slave, vrs: &[u32], input: &[fmi2Boolean]) -> ValveResult<()> {
     let values: Vec<bool> = input.iter().map(|&v| v != 0).collect();
     slave.set_booleans(vrs, &values)
 }
 
 /// The FMU has no String variables: only an empty request succeeds.
-fn no_strings(
-    component: &mut Component,
-    call: Call,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-) -> fmi2Status {
-    if let Err(e) = component.slave.require(call) {
-        return component.status(Err(e));
-    }
+fn no_strings(component: &mut Component, vr: *const fmi2ValueReference, nvr: usize) -> fmi2Status {
     if nvr == 0 {
         return fmi2Status_fmi2OK;
     }
@@ -326,8 +316,7 @@ fn no_strings(
         unsafe { *vr }.to_string()
     };
     component.fail(&format!(
-        "{}: unknown value reference {first}: StictionValve has no String variables",
-        call.name()
+        "unknown value reference {first}: StictionValve has no String variables"
     ))
 }
 
@@ -341,7 +330,7 @@ pub unsafe extern "C" fn fmi2GetString(
     _value: *mut fmi2String,
 ) -> fmi2Status {
     guard(c, Call::GetString, |component| {
-        no_strings(component, Call::GetString, vr, nvr)
+        no_strings(component, vr, nvr)
     })
 }
 
@@ -355,25 +344,20 @@ pub unsafe extern "C" fn fmi2SetString(
     _value: *const fmi2String,
 ) -> fmi2Status {
     guard(c, Call::SetString, |component| {
-        no_strings(component, Call::SetString, vr, nvr)
+        no_strings(component, vr, nvr)
     })
 }
 
 /// Refuses a state itself where the address of the master's state variable is expected
 /// (fmusim 0.0.39 calls `fmi2FreeFMUstate(c, state)`): the pointer is compared, never read.
-fn refuse_state_by_value(
-    component: &mut Component,
-    call: Call,
-    slot: *mut fmi2FMUstate,
-) -> Option<fmi2Status> {
+fn refuse_state_by_value(component: &mut Component, slot: *mut fmi2FMUstate) -> Option<fmi2Status> {
     component
         .owns_state(slot as *const std::ffi::c_void)
         .then(|| {
-            component.fail(&format!(
-                "{}: FMUstate is an FMU state itself, not the address of the variable that holds \
-             it: pass &state",
-                call.name()
-            ))
+            component.fail(
+                "FMUstate is an FMU state itself, not the address of the variable that holds \
+                 it: pass &state",
+            )
         })
 }
 
@@ -383,23 +367,18 @@ fn refuse_state_by_value(
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     let call = Call::GetFmuState;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.require(call) {
-            return component.status(Err(e));
-        }
-        if let Some(refused) = refuse_state_by_value(component, call, state) {
+        if let Some(refused) = refuse_state_by_value(component, state) {
             return refused;
         }
         // SAFETY: the master passes a pointer to its fmi2FMUstate variable, or NULL.
         let Some(slot) = (unsafe { state.as_mut() }) else {
-            return null_argument(component, call, "FMUstate");
+            return null_argument(component, "FMUstate");
         };
         let snapshot = component.slave.snapshot();
         if slot.is_null() {
             *slot = component.new_state(snapshot);
         } else if !component.overwrite_state(*slot, snapshot) {
-            return component.fail(
-                "fmi2GetFMUstate: *FMUstate is neither NULL nor a live state of this instance",
-            );
+            return component.fail("*FMUstate is neither NULL nor a live state of this instance");
         }
         fmi2Status_fmi2OK
     })
@@ -411,16 +390,12 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     let call = Call::SetFmuState;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.require(call) {
-            return component.status(Err(e));
-        }
         match component.state(state).map(|saved| saved.slave.clone()) {
             Some(saved) => {
                 let result = component.slave.restore(&saved);
                 component.status(result)
             }
-            None => component
-                .fail("fmi2SetFMUstate: FMUstate is NULL or not a live state of this instance"),
+            None => component.fail("FMUstate is NULL or not a live state of this instance"),
         }
     })
 }
@@ -434,22 +409,18 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
 ) -> fmi2Status {
     let call = Call::FreeFmuState;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.require(call) {
-            return component.status(Err(e));
-        }
-        if let Some(refused) = refuse_state_by_value(component, call, state) {
+        if let Some(refused) = refuse_state_by_value(component, state) {
             return refused;
         }
         // SAFETY: the master passes a pointer to its fmi2FMUstate variable, or NULL.
         let Some(slot) = (unsafe { state.as_mut() }) else {
-            return null_argument(component, call, "FMUstate");
+            return null_argument(component, "FMUstate");
         };
         if slot.is_null() {
             return fmi2Status_fmi2OK;
         }
         if !component.free_state(*slot) {
-            return component
-                .fail("fmi2FreeFMUstate: *FMUstate is not a live state of this instance");
+            return component.fail("*FMUstate is not a live state of this instance");
         }
         *slot = std::ptr::null_mut();
         fmi2Status_fmi2OK
@@ -466,16 +437,13 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> fmi2Status {
     let call = Call::SerializedFmuStateSize;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.require(call) {
-            return component.status(Err(e));
-        }
         let length = component
             .state(state)
             .map(|saved| saved_state::to_bytes(&saved.slave).len());
         // SAFETY: NULL or writable.
         let (Some(length), Some(size)) = (length, unsafe { size.as_mut() }) else {
             return component.fail(
-                "fmi2SerializedFMUstateSize: FMUstate is not a live state of this instance, or \
+                "FMUstate is not a live state of this instance, or \
                  size is NULL",
             );
         };
@@ -495,25 +463,21 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> fmi2Status {
     let call = Call::SerializeFmuState;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.require(call) {
-            return component.status(Err(e));
-        }
         let Some(serialized) = component
             .state(state)
             .map(|saved| saved_state::to_bytes(&saved.slave))
         else {
-            return component
-                .fail("fmi2SerializeFMUstate: FMUstate is not a live state of this instance");
+            return component.fail("FMUstate is not a live state of this instance");
         };
         if size < serialized.len() {
             return component.fail(&format!(
-                "fmi2SerializeFMUstate: size {size} is less than the {} bytes needed",
+                "size {size} is less than the {} bytes needed",
                 serialized.len()
             ));
         }
         // SAFETY: the master promises `size` writable bytes.
         let Some(out) = (unsafe { slice_mut(bytes as *mut u8, serialized.len()) }) else {
-            return null_argument(component, call, "serializedState");
+            return null_argument(component, "serializedState");
         };
         out.copy_from_slice(&serialized);
         fmi2Status_fmi2OK
@@ -531,27 +495,24 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> fmi2Status {
     let call = Call::DeSerializeFmuState;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.require(call) {
-            return component.status(Err(e));
-        }
-        if let Some(refused) = refuse_state_by_value(component, call, state) {
+        if let Some(refused) = refuse_state_by_value(component, state) {
             return refused;
         }
         // SAFETY: the master passes `size` readable bytes and a pointer to its state variable.
         let (Some(input), Some(slot)) = (unsafe { slice(bytes as *const u8, size) }, unsafe {
             state.as_mut()
         }) else {
-            return null_argument(component, call, "serializedState or FMUstate");
+            return null_argument(component, "serializedState or FMUstate");
         };
         let slave = match saved_state::from_bytes(input) {
             Ok(slave) => slave,
-            Err(e) => return component.fail(&format!("{}: {e}", call.name())),
+            Err(e) => return component.fail(&e),
         };
         if slot.is_null() {
             *slot = component.new_state(slave);
         } else if !component.overwrite_state(*slot, slave) {
             return component.fail(
-                "fmi2DeSerializeFMUstate: *FMUstate is neither NULL nor a live state of this \
+                "*FMUstate is neither NULL nor a live state of this \
                  instance",
             );
         }
@@ -559,11 +520,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     })
 }
 
-fn unsupported(component: &mut Component, call: Call, why: &str) -> fmi2Status {
-    if let Err(e) = component.slave.require(call) {
-        return component.status(Err(e));
-    }
-    component.fail(&format!("{} is not supported: {why}", call.name()))
+fn unsupported(component: &mut Component, why: &str) -> fmi2Status {
+    component.fail(&format!("not supported: {why}"))
 }
 
 /// # Safety
@@ -582,7 +540,6 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     guard(c, call, |component| {
         unsupported(
             component,
-            call,
             "providesDirectionalDerivative is false (MV has no feedthrough)",
         )
     })
@@ -606,7 +563,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
             unsafe { slice(order, nvr) },
             unsafe { slice(value, nvr) },
         ) else {
-            return null_argument(component, call, "vr, order or value");
+            return null_argument(component, "vr, order or value");
         };
         let result = component.slave.set_input_derivatives(vrs, orders, values);
         component.status(result)
@@ -625,7 +582,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ) -> fmi2Status {
     let call = Call::GetRealOutputDerivatives;
     guard(c, call, |component| {
-        unsupported(component, call, "maxOutputDerivativeOrder is 0")
+        unsupported(component, "maxOutputDerivativeOrder is 0")
     })
 }
 
@@ -681,9 +638,7 @@ pub(super) fn describe(event: StepEvent) -> String {
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     let call = Call::CancelStep;
     guard(c, call, |component| {
-        component.fail(
-            "fmi2CancelStep: there is no step to cancel; fmi2DoStep never returns fmi2Pending",
-        )
+        component.fail("there is no step to cancel; fmi2DoStep never returns fmi2Pending")
     })
 }
 
@@ -693,13 +648,9 @@ fn status_query<T>(
     value: *mut T,
     answer: impl FnOnce(&Component) -> Option<T>,
 ) -> fmi2Status {
-    let call = Call::GetStatus;
-    if let Err(e) = component.slave.require(call) {
-        return component.status(Err(e));
-    }
     // SAFETY: the master passes NULL or a writable pointer.
     let Some(out) = (unsafe { value.as_mut() }) else {
-        return null_argument(component, call, "value");
+        return null_argument(component, "value");
     };
     match answer(component) {
         Some(v) => {

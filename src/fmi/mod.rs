@@ -6,3 +6,4 @@ mod component;
 mod exports;
 mod logger;
 mod model_exchange;
+mod names;

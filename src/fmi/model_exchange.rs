@@ -28,12 +28,9 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
 ) -> fmi2Status {
     let call = Call::NewDiscreteStates;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.require(call) {
-            return component.status(Err(e));
-        }
         // SAFETY: the master passes NULL or a writable fmi2EventInfo.
         let Some(info) = (unsafe { event_info.as_mut() }) else {
-            return component.fail("fmi2NewDiscreteStates: fmi2eventInfo is a NULL pointer");
+            return component.fail("fmi2eventInfo is a NULL pointer");
         };
         let logger = &component.logger;
         let log_events = logger.events_enabled();
@@ -88,7 +85,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
             terminate_simulation.as_mut()
         }) else {
             return component.fail(
-                "fmi2CompletedIntegratorStep: enterEventMode or terminateSimulation is a NULL \
+                "enterEventMode or terminateSimulation is a NULL \
                  pointer",
             );
         };

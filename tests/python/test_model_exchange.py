@@ -100,7 +100,7 @@ def test_co_simulation_only_calls_are_refused_in_model_exchange(fmu):
         do_step.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
         do_step.restype = ctypes.c_int
         assert do_step(v.slave.component, 0.0, 0.01, 1) == ERROR
-        assert "fmi2DoStep is a Co-Simulation function" in v.last_error(), v.last_error()
+        assert "fmi2DoStep: a Co-Simulation function" in v.last_error(), v.last_error()
         assert "Model Exchange" in v.last_error()
     finally:
         v.free()

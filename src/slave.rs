@@ -30,6 +30,39 @@ fn error<T>(message: impl Into<String>) -> ValveResult<T> {
     Err(Refusal(message.into()))
 }
 
+/// A parameter's value against the table: finite, and within its min and max where it has
+/// them. Inputs are not checked here: a NaN OP is refused by the sample that would use it.
+fn check_range(var: &Variable, value: f64) -> ValveResult<()> {
+    if var.causality != Causality::Parameter {
+        return Ok(());
+    }
+    let below = var.min.is_some_and(|min| value < min);
+    let above = var.max.is_some_and(|max| value > max);
+    if value.is_finite() && !below && !above {
+        return Ok(());
+    }
+    let mut bounds = String::new();
+    if let Some(min) = var.min {
+        bounds.push_str(&format!(" >= {min}"));
+    }
+    if let Some(max) = var.max {
+        bounds.push_str(&format!(" and <= {max}"));
+    }
+    let hint = if var.vr == vr::MODEL {
+        format!(" ({})", ModelKind::listing())
+    } else {
+        String::new()
+    };
+    error(format!(
+        "{} = {value} is invalid: it must be a finite number{bounds}{hint}",
+        var.name
+    ))
+}
+
+fn unsettable<T>(var: &Variable) -> ValveResult<T> {
+    error(format!("{} cannot be set", var.name))
+}
+
 /// The valve once initialised: validated friction and the chosen model's state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Running {
@@ -246,7 +279,11 @@ impl Slave {
         let friction =
             Friction::new(self.fs, self.fd).map_err(|e| Refusal(format!("invalid fs/fd: {e}")))?;
         let Some(kind) = ModelKind::from_code(self.model) else {
-            return error(format!("model = {} is not a model (1..5)", self.model));
+            return error(format!(
+                "model = {} is not a model: {}",
+                self.model,
+                ModelKind::listing()
+            ));
         };
         if !self.op.is_finite() {
             return error(format!(
@@ -318,38 +355,39 @@ impl Slave {
         }
     }
 
+    /// Where each settable Real lives: one match serves the check and the assignment, so a
+    /// settable variable of the table without storage is refused, never silently ignored.
+    fn real_slot(&mut self, vr: u32) -> Option<&mut f64> {
+        match vr {
+            vr::OP => Some(&mut self.op),
+            vr::FS => Some(&mut self.fs),
+            vr::FD => Some(&mut self.fd),
+            vr::TS => Some(&mut self.ts),
+            _ => None,
+        }
+    }
+
+    fn integer_slot(&mut self, vr: u32) -> Option<&mut i32> {
+        match vr {
+            vr::MODEL => Some(&mut self.model),
+            _ => None,
+        }
+    }
+
     /// Sets Reals; all or nothing: a bad entry leaves every variable as it was.
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
-        let call = Call::SetReal;
-        self.require(call)?;
+        self.require(Call::SetReal)?;
         Self::lengths_match(vrs.len(), values.len())?;
         for (&vr, &value) in vrs.iter().zip(values) {
             let var = self.settable(vr, VarType::Real)?;
-            let valid = match vr {
-                vr::FS | vr::TS => value.is_finite() && value >= 0.0,
-                vr::FD => value.is_finite(),
-                // A NaN OP is refused by the step that would sample it (SPEC section 4).
-                _ => true,
-            };
-            if !valid {
-                return error(format!(
-                    "{} = {value} is invalid: it must be a finite number{}",
-                    var.name,
-                    if matches!(vr, vr::FS | vr::TS) {
-                        " >= 0"
-                    } else {
-                        ""
-                    }
-                ));
+            check_range(var, value)?;
+            if self.real_slot(vr).is_none() {
+                return unsettable(var);
             }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
-            match vr {
-                vr::OP => self.op = value,
-                vr::FS => self.fs = value,
-                vr::FD => self.fd = value,
-                vr::TS => self.ts = value,
-                _ => {}
+            if let Some(slot) = self.real_slot(vr) {
+                *slot = value;
             }
         }
         Ok(())
@@ -389,21 +427,18 @@ impl Slave {
     }
 
     pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> ValveResult<()> {
-        let call = Call::SetInteger;
-        self.require(call)?;
+        self.require(Call::SetInteger)?;
         Self::lengths_match(vrs.len(), values.len())?;
         for (&vr, &value) in vrs.iter().zip(values) {
-            self.settable(vr, VarType::Integer)?;
-            if vr == vr::MODEL && ModelKind::from_code(value).is_none() {
-                return error(format!(
-                    "model = {value} is not a model: 1 revised, 2 twoLayer, \
-                     3 he, 4 kano, 5 choudhury"
-                ));
+            let var = self.settable(vr, VarType::Integer)?;
+            check_range(var, f64::from(value))?;
+            if self.integer_slot(vr).is_none() {
+                return unsettable(var);
             }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
-            if vr == vr::MODEL {
-                self.model = value;
+            if let Some(slot) = self.integer_slot(vr) {
+                *slot = value;
             }
         }
         Ok(())
@@ -434,55 +469,70 @@ impl Slave {
         }
     }
 
-    fn known(vr: u32, var_type: VarType) -> ValveResult<()> {
-        match variables::find(vr, var_type) {
-            Some(_) => Ok(()),
-            None => error(format!(
-                "unknown value reference {vr} for type {var_type:?}"
-            )),
+    /// The value of each Real of the table; `None` is an unknown reference (a table entry
+    /// missing here is refused, and a test reads every entry).
+    fn real(&self, vr: u32) -> Option<f64> {
+        match vr {
+            vr::OP => Some(self.op),
+            vr::MV => Some(self.output().mv),
+            vr::FS => Some(self.fs),
+            vr::FD => Some(self.fd),
+            vr::TS => Some(self.ts),
+            _ => None,
         }
+    }
+
+    fn integer(&self, vr: u32) -> Option<i32> {
+        match vr {
+            vr::MODEL => Some(self.model),
+            _ => None,
+        }
+    }
+
+    fn boolean(&self, vr: u32) -> Option<bool> {
+        match vr {
+            vr::STUCK => Some(self.output().stuck),
+            _ => None,
+        }
+    }
+
+    /// Reads `values` through `read`; all or nothing: nothing is written unless every
+    /// reference is known.
+    fn get<T>(
+        vrs: &[u32],
+        values: &mut [T],
+        var_type: VarType,
+        read: impl Fn(u32) -> Option<T>,
+    ) -> ValveResult<()> {
+        Self::lengths_match(vrs.len(), values.len())?;
+        for &vr in vrs {
+            if read(vr).is_none() || variables::find(vr, var_type).is_none() {
+                return error(format!(
+                    "unknown value reference {vr} for type {var_type:?}"
+                ));
+            }
+        }
+        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
+            if let Some(v) = read(vr) {
+                *value = v;
+            }
+        }
+        Ok(())
     }
 
     pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> ValveResult<()> {
-        let call = Call::GetReal;
-        self.require(call)?;
-        Self::lengths_match(vrs.len(), values.len())?;
-        for &vr in vrs {
-            Self::known(vr, VarType::Real)?;
-        }
-        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
-            *value = match vr {
-                vr::OP => self.op,
-                vr::MV => self.output().mv,
-                vr::FS => self.fs,
-                vr::FD => self.fd,
-                vr::TS => self.ts,
-                _ => f64::NAN,
-            };
-        }
-        Ok(())
+        self.require(Call::GetReal)?;
+        Self::get(vrs, values, VarType::Real, |vr| self.real(vr))
     }
 
     pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> ValveResult<()> {
-        let call = Call::GetInteger;
-        self.require(call)?;
-        Self::lengths_match(vrs.len(), values.len())?;
-        for &vr in vrs {
-            Self::known(vr, VarType::Integer)?;
-        }
-        values.fill(self.model);
-        Ok(())
+        self.require(Call::GetInteger)?;
+        Self::get(vrs, values, VarType::Integer, |vr| self.integer(vr))
     }
 
     pub fn get_booleans(&self, vrs: &[u32], values: &mut [bool]) -> ValveResult<()> {
-        let call = Call::GetBoolean;
-        self.require(call)?;
-        Self::lengths_match(vrs.len(), values.len())?;
-        for &vr in vrs {
-            Self::known(vr, VarType::Boolean)?;
-        }
-        values.fill(self.output().stuck);
-        Ok(())
+        self.require(Call::GetBoolean)?;
+        Self::get(vrs, values, VarType::Boolean, |vr| self.boolean(vr))
     }
 
     /// The step (t, t + h]. With Ts = 0 it samples the OP that was set for `t`; with Ts > 0 it
@@ -676,6 +726,51 @@ impl Slave {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_variable_of_the_table_is_read_and_every_settable_one_stored() {
+        let mut slave = initialised(40.0);
+        for var in variables::VARIABLES {
+            let readable = match var.var_type {
+                VarType::Real => slave.real(var.vr).is_some(),
+                VarType::Integer => slave.integer(var.vr).is_some(),
+                VarType::Boolean => slave.boolean(var.vr).is_some(),
+            };
+            assert!(readable, "{} has no getter", var.name);
+            if var.causality != Causality::Output {
+                let stored = match var.var_type {
+                    VarType::Real => slave.real_slot(var.vr).is_some(),
+                    VarType::Integer => slave.integer_slot(var.vr).is_some(),
+                    VarType::Boolean => false,
+                };
+                assert!(stored, "{} can be set but has no storage", var.name);
+            }
+        }
+    }
+
+    #[test]
+    fn parameter_ranges_come_from_the_table() {
+        let mut slave = Slave::new();
+        let err = slave.set_reals(&[vr::TS], &[-0.5]).unwrap_err().0;
+        assert!(
+            err.contains("Ts = -0.5 is invalid") && err.contains(">= 0"),
+            "{err}"
+        );
+        let err = slave.set_integers(&[vr::MODEL], &[6]).unwrap_err().0;
+        assert!(
+            err.contains(">= 1 and <= 5") && err.contains("5 choudhury"),
+            "{err}"
+        );
+        assert!(slave.set_integers(&[vr::MODEL], &[5]).is_ok());
+        assert!(
+            slave.set_reals(&[vr::FD], &[f64::NAN]).is_err(),
+            "finite parameters"
+        );
+        assert!(
+            slave.set_reals(&[vr::OP], &[f64::NAN]).is_ok(),
+            "inputs: refused at the sample"
+        );
+    }
 
     fn initialised(op: f64) -> Slave {
         let mut slave = Slave::new();

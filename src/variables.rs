@@ -2,6 +2,8 @@
 //! types and start values. `modelDescription.xml` is written from it, the slave reads its
 //! defaults from it, and a test checks the generated XML against it.
 
+use crate::model::{MODEL_CHOICES, ModelKind};
+
 pub const MODEL_NAME: &str = "StictionValve";
 pub const MODEL_IDENTIFIER: &str = "StictionValve";
 pub const FMI_VERSION: &str = "2.0";
@@ -173,11 +175,12 @@ pub const VARIABLES: &[Variable] = &[
         var_type: VarType::Integer,
         causality: Causality::Parameter,
         variability: Variability::Fixed,
-        description: "Stiction model: 1 revised (Li 2015), 2 twoLayer (Chen 2008), 3 he (He 2007), 4 kano (Kano 2004), 5 choudhury (Choudhury 2008)",
+        description: MODEL_CHOICES,
         unit: None,
         start: Some(Start::Integer(DEFAULT_MODEL)),
         min: Some(1.0),
-        max: Some(5.0),
+        // Codes 1..N (checked in the model table's tests).
+        max: Some(ModelKind::ALL.len() as f64),
         initial_depends_on: &[],
     },
     Variable {

@@ -11,26 +11,6 @@ fn escape(text: &str) -> String {
         .replace('>', "&gt;")
 }
 
-fn model_note(kind: ModelKind) -> &'static str {
-    match kind {
-        ModelKind::Revised => {
-            "The default. Breaks away when the pent-up command exceeds fs, jumps by J, follows OP fd behind, sticks whenever OP stops or reverses unless the reversal at once exceeds fs. Matches the physical expectation in all 15 ISA cases."
-        }
-        ModelKind::TwoLayer => {
-            "The model the 2015 paper revises: a slipping valve keeps slipping while the pent-up command exceeds |fd|, so a sudden reversal between fd and fs slips backwards."
-        }
-        ModelKind::He => {
-            "One state (the residual command). No input saturation, as published: MV can leave 0-100 %. Restarts after every J on a slow ramp, drawing a staircase."
-        }
-        ModelKind::Kano => {
-            "S and J form: remembers where it stopped; needs J to go on the same way and S to reverse."
-        }
-        ModelKind::Choudhury => {
-            "S and J form with a stick point x_ss: J when pushed on the way it went, fs when pushed the other way."
-        }
-    }
-}
-
 fn phase_svg(points: &[(f64, f64)]) -> String {
     let (w, h, m) = (360.0, 360.0, 40.0);
     let px = |op: f64| m + op / 100.0 * (w - 2.0 * m);
@@ -109,7 +89,7 @@ pub fn index_html(points: &[(f64, f64)], guid: &str) -> String {
             kind.code(),
             kind.name(),
             escape(kind.reference()),
-            escape(model_note(kind))
+            escape(kind.note())
         ));
     }
     format!(

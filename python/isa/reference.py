@@ -146,7 +146,17 @@ def choudhury(ops, fs, fd):
     return out
 
 
-MODELS = {1: revised, 2: two_layer, 3: he, 4: kano, 5: choudhury}
+# The one table of models on the Python side: the FMU's `model` code, the model's name, and its
+# transcription above. Everything else (suite.MODELS, the report, the tests) is derived from it.
+TABLE = (
+    (1, "revised", revised),
+    (2, "twoLayer", two_layer),
+    (3, "he", he),
+    (4, "kano", kano),
+    (5, "choudhury", choudhury),
+)
+MODELS = {code: model for code, _, model in TABLE}
+NAMES = {code: name for code, name, _ in TABLE}
 
 
 def physical(ops, fs, fd):

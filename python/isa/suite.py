@@ -4,6 +4,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .reference import NAMES
+
 STEP = 0.01  # communication step h, s
 
 
@@ -102,7 +104,7 @@ TESTS = {
 
 REVERSAL_VALVE = Valve("fig5", 30.0, 15.0)
 
-MODELS = {1: "revised", 2: "twoLayer", 3: "he", 4: "kano", 5: "choudhury"}
+MODELS = NAMES  # code -> name, from the one table in reference.py
 
 
 def cases():

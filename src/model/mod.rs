@@ -81,54 +81,6 @@ impl Friction {
     }
 }
 
-/// The selectable models, numbered as the FMU's `model` parameter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ModelKind {
-    Revised = 1,
-    TwoLayer = 2,
-    He = 3,
-    Kano = 4,
-    Choudhury = 5,
-}
-
-impl ModelKind {
-    pub const ALL: [ModelKind; 5] = [
-        ModelKind::Revised,
-        ModelKind::TwoLayer,
-        ModelKind::He,
-        ModelKind::Kano,
-        ModelKind::Choudhury,
-    ];
-
-    pub fn from_code(code: i32) -> Option<Self> {
-        Self::ALL.into_iter().find(|kind| kind.code() == code)
-    }
-
-    pub fn code(self) -> i32 {
-        self as i32
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Revised => "revised",
-            Self::TwoLayer => "twoLayer",
-            Self::He => "he",
-            Self::Kano => "kano",
-            Self::Choudhury => "choudhury",
-        }
-    }
-
-    pub fn reference(self) -> &'static str {
-        match self {
-            Self::Revised => "Li, Chen, Teo, Tan, Lee, Ind. Eng. Chem. Res. 2015, 54, 330-337",
-            Self::TwoLayer => "Chen, Tan, Huang, Ind. Eng. Chem. Res. 2008",
-            Self::He => "He, Wang, Pottmann, Qin, J. Process Control 2007",
-            Self::Kano => "Kano, Maruta, Kugemoto, Shimizu, IFAC DYCOPS 2004",
-            Self::Choudhury => "Choudhury, Jain, Shah, Control Eng. Practice 2008",
-        }
-    }
-}
-
 /// What a valve reports after a sample: the stem position and whether it is sticking.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Output {
@@ -157,50 +109,134 @@ pub trait StictionModel: Clone + fmt::Debug + PartialEq {
     fn restore(words: &[f64]) -> Option<Self>;
 }
 
-/// A valve running one of the models, chosen at run time.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Valve {
-    Revised(revised::Revised),
-    TwoLayer(two_layer::TwoLayer),
-    He(he::He),
-    Kano(kano::Kano),
-    Choudhury(choudhury::Choudhury),
-}
+/// The one list of models: code (the FMU's `model` parameter), variant, model type, name,
+/// reference and a note on its behaviour. Everything else about the set of models (the
+/// `ModelKind` and `Valve` enums, the parameter's range, the messages, the documentation) is
+/// generated from it, so a sixth model is one entry here and its own file.
+macro_rules! models {
+    ($(($code:literal, $variant:ident, $model:ty, $name:literal, $reference:literal,
+        $note:literal)),+ $(,)?) => {
+        /// The `model` parameter's description: every code with its model's name.
+        pub const MODEL_CHOICES: &str =
+            concat!("Stiction model, by code:" $(, " ", $code, "=", $name)+);
 
-/// Runs `$body` with `$model` bound to the inner model of any variant.
-macro_rules! with_model {
-    ($valve:expr, $model:ident => $body:expr) => {
-        match $valve {
-            Valve::Revised($model) => $body,
-            Valve::TwoLayer($model) => $body,
-            Valve::He($model) => $body,
-            Valve::Kano($model) => $body,
-            Valve::Choudhury($model) => $body,
+        /// The selectable models, numbered as the FMU's `model` parameter.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum ModelKind {
+            $($variant = $code),+
+        }
+
+        impl ModelKind {
+            pub const ALL: &'static [ModelKind] = &[$(ModelKind::$variant),+];
+
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Self::$variant => $name),+
+                }
+            }
+
+            pub fn reference(self) -> &'static str {
+                match self {
+                    $(Self::$variant => $reference),+
+                }
+            }
+
+            /// What the model is good for and how it differs, for the documentation.
+            pub fn note(self) -> &'static str {
+                match self {
+                    $(Self::$variant => $note),+
+                }
+            }
+        }
+
+        /// A valve running one of the models, chosen at run time.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum Valve {
+            $($variant($model)),+
+        }
+
+        /// Runs `$body` with `$inner` bound to the inner model of any variant.
+        macro_rules! with_model {
+            ($valve:expr, $inner:ident => $body:expr) => {
+                match $valve {
+                    $(Valve::$variant($inner) => $body),+
+                }
+            };
+        }
+
+        impl Valve {
+            pub fn at_rest(kind: ModelKind, op: f64) -> Self {
+                match kind {
+                    $(ModelKind::$variant => Self::$variant(StictionModel::at_rest(op))),+
+                }
+            }
+
+            pub fn kind(&self) -> ModelKind {
+                match self {
+                    $(Self::$variant(_) => ModelKind::$variant),+
+                }
+            }
+
+            pub fn restore(kind: ModelKind, words: &[f64]) -> Option<Self> {
+                fn exact<M: StictionModel>(words: &[f64]) -> Option<M> {
+                    if words.len() == M::WORDS {
+                        M::restore(words)
+                    } else {
+                        None
+                    }
+                }
+                Some(match kind {
+                    $(ModelKind::$variant => Self::$variant(exact(words)?)),+
+                })
+            }
         }
     };
 }
 
+models! {
+    (1, Revised, revised::Revised, "revised",
+     "Li, Chen, Teo, Tan, Lee, Ind. Eng. Chem. Res. 2015, 54, 330-337",
+     "The default. Breaks away when the pent-up command exceeds fs, jumps by J, follows OP fd behind, sticks whenever OP stops or reverses unless the reversal at once exceeds fs. Matches the physical expectation in all 15 ISA cases."),
+    (2, TwoLayer, two_layer::TwoLayer, "twoLayer",
+     "Chen, Tan, Huang, Ind. Eng. Chem. Res. 2008",
+     "The model the 2015 paper revises: a slipping valve keeps slipping while the pent-up command exceeds |fd|, so a sudden reversal between fd and fs slips backwards."),
+    (3, He, he::He, "he",
+     "He, Wang, Pottmann, Qin, J. Process Control 2007",
+     "One state (the residual command). No input saturation, as published: MV can leave 0-100 %. Restarts after every J on a slow ramp, drawing a staircase."),
+    (4, Kano, kano::Kano, "kano",
+     "Kano, Maruta, Kugemoto, Shimizu, IFAC DYCOPS 2004",
+     "S and J form: remembers where it stopped; needs J to go on the same way and S to reverse."),
+    (5, Choudhury, choudhury::Choudhury, "choudhury",
+     "Choudhury, Jain, Shah, Control Eng. Practice 2008",
+     "S and J form with a stick point x_ss: J when pushed on the way it went, fs when pushed the other way."),
+}
+
+impl ModelKind {
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.iter().copied().find(|kind| kind.code() == code)
+    }
+
+    pub fn code(self) -> i32 {
+        self as i32
+    }
+
+    /// The smallest and largest code: the `model` parameter's min and max.
+    pub fn code_range() -> (i32, i32) {
+        let codes = Self::ALL.iter().map(|k| k.code());
+        (codes.clone().min().unwrap_or(1), codes.max().unwrap_or(1))
+    }
+
+    /// "1 revised, 2 twoLayer, ...", for messages.
+    pub fn listing() -> String {
+        Self::ALL
+            .iter()
+            .map(|k| format!("{} {}", k.code(), k.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 impl Valve {
-    pub fn at_rest(kind: ModelKind, op: f64) -> Self {
-        match kind {
-            ModelKind::Revised => Self::Revised(StictionModel::at_rest(op)),
-            ModelKind::TwoLayer => Self::TwoLayer(StictionModel::at_rest(op)),
-            ModelKind::He => Self::He(StictionModel::at_rest(op)),
-            ModelKind::Kano => Self::Kano(StictionModel::at_rest(op)),
-            ModelKind::Choudhury => Self::Choudhury(StictionModel::at_rest(op)),
-        }
-    }
-
-    pub fn kind(&self) -> ModelKind {
-        match self {
-            Self::Revised(_) => ModelKind::Revised,
-            Self::TwoLayer(_) => ModelKind::TwoLayer,
-            Self::He(_) => ModelKind::He,
-            Self::Kano(_) => ModelKind::Kano,
-            Self::Choudhury(_) => ModelKind::Choudhury,
-        }
-    }
-
     #[inline]
     pub fn sample(&mut self, friction: &Friction, op: f64) -> Output {
         with_model!(self, model => model.sample(friction, op))
@@ -212,23 +248,6 @@ impl Valve {
 
     pub fn save(&self, words: &mut Vec<f64>) {
         with_model!(self, model => model.save(words))
-    }
-
-    pub fn restore(kind: ModelKind, words: &[f64]) -> Option<Self> {
-        fn exact<M: StictionModel>(words: &[f64]) -> Option<M> {
-            if words.len() == M::WORDS {
-                M::restore(words)
-            } else {
-                None
-            }
-        }
-        Some(match kind {
-            ModelKind::Revised => Self::Revised(exact(words)?),
-            ModelKind::TwoLayer => Self::TwoLayer(exact(words)?),
-            ModelKind::He => Self::He(exact(words)?),
-            ModelKind::Kano => Self::Kano(exact(words)?),
-            ModelKind::Choudhury => Self::Choudhury(exact(words)?),
-        })
     }
 }
 
@@ -338,9 +357,13 @@ mod tests {
 
     #[test]
     fn model_codes_round_trip() {
-        for kind in ModelKind::ALL {
+        for &kind in ModelKind::ALL {
             assert_eq!(ModelKind::from_code(kind.code()), Some(kind));
         }
+        // The codes are 1..N without gaps: the parameter's range says exactly which exist.
+        let (low, high) = ModelKind::code_range();
+        assert_eq!((low, high as usize), (1, ModelKind::ALL.len()));
+        assert!(ModelKind::listing().starts_with("1 revised, 2 twoLayer"));
         assert_eq!(ModelKind::from_code(0), None);
         assert_eq!(ModelKind::from_code(6), None);
     }

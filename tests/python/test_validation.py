@@ -9,7 +9,7 @@ from pathlib import Path
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from isa import platforms
+from isa import platforms, reference
 
 
 def test_fmpy_finds_no_problem(fmu):
@@ -63,6 +63,9 @@ def test_interface_is_as_specified(fmu):
     assert variables["fs"].start == "32.22" and variables["fs"].min == "0"
     assert variables["fd"].start == "26.72"
     model = variables["model"]
+    # The FMU's model table and the Python one agree on every code and name.
+    choices = dict(pair.split("=") for pair in model.description.split(":")[1].split())
+    assert {int(code): name for code, name in choices.items()} == reference.NAMES
     assert (model.type, model.start, model.min, model.max) == ("Integer", "1", "1", "5")
     outputs = {u.variable.name: u.dependencies for u in md.outputs}
     assert outputs == {"MV": [], "stuck": []}, "no direct feedthrough from OP"

@@ -201,7 +201,9 @@ scored the same way: a physical valve holds where it stopped."""
 
 
 LOOP_TEXT = ("A PI flow controller, the FMU (revised model, in fmpy) and a first-order-plus-"
-             "dead-time process in one loop (python/closed_loop.py). Stiction turns the set-point "
+             "dead-time process in one loop (python/closed_loop.py), stepped every 0.1 s; the "
+             "valve samples at its default Ts = 0.01 s, ten times per step with OP held. "
+             "Stiction turns the set-point "
              "step into a stick-slip limit cycle with the nominal and rough valves; the ideal valve "
              "settles. The stick-slip estimate is T = 2 S Ti / (Kc a), a the PV amplitude.")
 

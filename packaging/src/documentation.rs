@@ -97,17 +97,21 @@ pub fn index_html(points: &[(f64, f64)], guid: &str) -> String {
 <style>body{{font-family:sans-serif;max-width:900px;margin:auto;padding:1em}}table{{border-collapse:collapse}}\
 td,th{{border:1px solid #bbb;padding:4px 8px;vertical-align:top}}</style></head><body>\n\
 <h1>StictionValve</h1>\n\
-<p>A sticky control valve as an FMI 2.0 Co-Simulation block. Put it between a controller and a \
-process: the controller output <code>OP</code> goes in, the stem position <code>MV</code> comes \
-out, lagging, sticking and jumping as a valve with stiction does.</p>\n\
-<p><b>Timing.</b> With <code>Ts</code> = 0 (the default), one sample per communication step: \
-<code>fmi2DoStep(t, h)</code> samples the OP set for time t, and from then on MV and \
-<code>stuck</code> report that sample. With <code>Ts</code> &gt; 0 the step takes the samples at \
-the multiples of Ts in (t, t + h], OP held or extrapolated with the derivative given by \
-<code>fmi2SetRealInputDerivatives</code> (order 1), so MV does not depend on the master's \
-step. MV has no direct \
-feedthrough from OP, so a loop through the valve is never algebraic. After initialisation the \
-valve rests at the initial OP (MV = clamp(OP, 0, 100), stuck).</p>\n\
+<p>A sticky control valve as an FMI 2.0 block, Co-Simulation and Model Exchange in one binary. \
+Put it between a controller and a process: the controller output <code>OP</code> goes in, the \
+stem position <code>MV</code> comes out, lagging, sticking and jumping as a valve with stiction \
+does.</p>\n\
+<p><b>Timing.</b> The valve samples OP at the multiples of its sample period <code>Ts</code> \
+(default 0.01 s) and holds MV and <code>stuck</code> in between. In Co-Simulation \
+<code>fmi2DoStep(t, h)</code> takes the samples in (t, t + h], OP held at its value for t or \
+extrapolated with the derivative given by <code>fmi2SetRealInputDerivatives</code> (order 1), \
+so MV does not depend on the master's step; a step coarser than Ts holds OP over several \
+samples. <code>Ts</code> = 0 samples once per communication step (Co-Simulation only). In \
+Model Exchange each sample is a time event (<code>nextEventTime</code>), where the valve \
+samples the OP set for that instant; there are no continuous states and no event indicators. \
+MV has no direct feedthrough from OP, so a loop through the valve is never algebraic. After \
+initialisation the valve rests at the initial OP (MV = clamp(OP, 0, 100), stuck); the first \
+sample is at the first n&middot;Ts after the start time.</p>\n\
 <p><b>Parameters.</b> fs is the static friction band, fd the dynamic band: with the stickband \
 plus deadband S and the slip jump J, fs = (S + J)/2 and fd = (S - J)/2. A valid valve has \
 fs &gt;= 0 and |fd| &lt;= fs (fd &lt; 0 when J &gt; S). fs = fd = 0 is an ideal valve.</p>\n\

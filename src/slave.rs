@@ -557,6 +557,13 @@ impl Slave {
                 self.time
             ));
         }
+        // Without a stop time nothing else bounds the end: an infinite time would make every
+        // later communication point match.
+        if !(t + h).is_finite() {
+            return error(format!(
+                "the step's end t + h = {t} + {h} is not a finite time"
+            ));
+        }
         if let Some(stop) = self.stop_time
             && t + h > stop + time_tolerance(stop)
         {

@@ -692,3 +692,43 @@ fn states_left_unfreed_go_with_their_instance() {
         let _ = save(&valve);
     }
 }
+
+#[test]
+fn a_step_whose_end_is_not_finite_is_refused() {
+    // Without a stop time, t + h can overflow to +inf; the FMU's time would become inf and
+    // every later communication point would match it.
+    let fmu = load();
+    let valve = Instance::try_new(
+        &fmu,
+        "end-overflow",
+        fmi2Type_fmi2CoSimulation,
+        &guid(),
+        false,
+    )
+    .expect("instantiates");
+    // SAFETY: a live instance.
+    unsafe {
+        assert_eq!(fmu.fmi2SetupExperiment(valve.c, 0, 0.0, 1e308, 0, 0.0), OK);
+        assert_eq!(fmu.fmi2EnterInitializationMode(valve.c), OK);
+    }
+    // Ts = 0: one sample per step, so no sample-instant check stands in the way.
+    assert_eq!(valve.set_reals(&[TS, OP], &[0.0, 50.0]), OK);
+    // SAFETY: a live instance.
+    assert_eq!(unsafe { fmu.fmi2ExitInitializationMode(valve.c) }, OK);
+    assert_eq!(valve.step(1e308, 1e308), ERROR);
+    assert!(
+        valve.logged("is not a finite time"),
+        "{:?}",
+        valve.messages()
+    );
+    let mut time = f64::NAN;
+    // SAFETY: a live instance and a writable value.
+    unsafe {
+        fmu.fmi2GetRealStatus(
+            valve.c,
+            fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime,
+            &mut time,
+        )
+    };
+    assert_eq!(time, 1e308, "the FMU's time is unchanged");
+}

@@ -159,20 +159,27 @@ pub fn guard(
         return fmi2Status_fmi2Error;
     };
     component.call = call;
-    if let Err(refusal) = component.slave.require(call) {
-        return component.fail(&refusal.0);
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *component))) {
-        Ok(status) => status,
-        Err(_) => {
-            component.slave.set_fatal();
-            component.logger.fatal(&format!(
-                "{}: internal error (a bug in StictionValve); the instance can only be freed",
-                fmi2_name(call)
-            ));
-            fmi2Status_fmi2Fatal
+    let status = if let Err(refusal) = component.slave.require(call) {
+        component.fail(&refusal.0)
+    } else {
+        match catch_unwind(AssertUnwindSafe(|| body(&mut *component))) {
+            Ok(status) => status,
+            Err(_) => {
+                component.slave.set_fatal();
+                component.logger.fatal(&format!(
+                    "{}: internal error (a bug in StictionValve); the instance can only be freed",
+                    fmi2_name(call)
+                ));
+                fmi2Status_fmi2Fatal
+            }
         }
+    };
+    // The call is done with the instance: from here on `component` is not used, so a logger
+    // that calls back into the FMU finds it free.
+    if let Some(outbox) = component.logger.outbox() {
+        outbox.deliver();
     }
+    status
 }
 
 /// A slice from a C array: empty when `n` is 0, `None` for a NULL pointer or an impossible size.

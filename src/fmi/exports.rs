@@ -72,6 +72,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
         );
         let refuse = |message: String| {
             logger.error(&format!("{}: {message}", fmi2_name(Call::Instantiate)));
+            if let Some(outbox) = logger.outbox() {
+                outbox.deliver();
+            }
             std::ptr::null_mut()
         };
         if functions.is_none() {

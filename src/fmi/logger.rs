@@ -1,5 +1,10 @@
 //! Passing messages to the master's logger callback, by log category.
+//!
+//! Messages are queued while a call runs and handed to the callback only after the call is done
+//! with the instance ([`Outbox`]): a master that calls the FMU from inside its logger (allowed
+//! by nothing, done by some) then meets an instance that no other call is using.
 
+use std::cell::RefCell;
 use std::ffi::{CString, c_char};
 
 use fmi_sys::fmi2::{
@@ -22,6 +27,48 @@ pub struct Logger {
     instance_name: CString,
     /// One switch per entry of [`LOG_CATEGORIES`].
     enabled: [bool; LOG_CATEGORIES.len()],
+    /// Messages of the call in progress, not yet handed to the master.
+    pending: RefCell<Vec<Message>>,
+}
+
+struct Message {
+    status: fmi2Status,
+    category: &'static str,
+    text: String,
+}
+
+/// The messages of a finished call with what it takes to deliver them: owned copies, so that
+/// the instance may even be freed by the callback.
+pub struct Outbox {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    messages: Vec<Message>,
+}
+
+impl Outbox {
+    pub fn deliver(self) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        const FORMAT: &[u8] = b"%s\0";
+        for message in self.messages {
+            let category = c_string(message.category);
+            let text = c_string(&message.text);
+            // SAFETY: the master gave this callback for this purpose; the format is "%s" with
+            // one NUL-terminated string argument, so a '%' in the message is never interpreted.
+            unsafe {
+                callback(
+                    self.environment,
+                    self.instance_name.as_ptr(),
+                    message.status,
+                    category.as_ptr(),
+                    FORMAT.as_ptr() as *const c_char,
+                    text.as_ptr(),
+                );
+            }
+        }
+    }
 }
 
 /// A C string from any text: interior NULs become spaces so nothing is cut or lost.
@@ -52,6 +99,7 @@ impl Logger {
             environment,
             instance_name: c_string(instance_name),
             enabled,
+            pending: RefCell::new(Vec::new()),
         }
     }
 
@@ -80,28 +128,28 @@ impl Logger {
         Ok(())
     }
 
-    pub fn log(&self, status: fmi2Status, category: &str, message: &str) {
+    /// Queues a message for the master if its category is on.
+    pub fn log(&self, status: fmi2Status, category: &'static str, message: &str) {
         if !self.is_enabled(category) {
             return;
         }
-        let Some(callback) = self.callback else {
-            return;
-        };
-        let category = c_string(category);
-        let message = c_string(message);
-        const FORMAT: &[u8] = b"%s\0";
-        // SAFETY: the master gave this callback for this purpose; the format is "%s" with one
-        // NUL-terminated string argument, so a '%' in the message is never interpreted.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                FORMAT.as_ptr() as *const c_char,
-                message.as_ptr(),
-            );
-        }
+        self.pending.borrow_mut().push(Message {
+            status,
+            category,
+            text: message.to_string(),
+        });
+    }
+
+    /// The queued messages, to deliver once the call is done with the instance; `None` (and
+    /// no allocation) when there are none.
+    pub fn outbox(&self) -> Option<Outbox> {
+        let messages = std::mem::take(&mut *self.pending.borrow_mut());
+        (!messages.is_empty()).then(|| Outbox {
+            callback: self.callback,
+            environment: self.environment,
+            instance_name: self.instance_name.clone(),
+            messages,
+        })
     }
 
     pub fn event(&self, message: &str) {

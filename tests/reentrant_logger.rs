@@ -68,27 +68,24 @@ fn a_logger_that_calls_the_fmu_meets_a_free_instance() {
         nested_mv: RefCell::new(Vec::new()),
         messages: RefCell::new(Vec::new()),
     };
+    type Fixed = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        *const c_char,
+    );
+    type Variadic = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        ...
+    );
     // SAFETY: the logger's real type differs only in being variadic (see above).
-    let logger = unsafe {
-        std::mem::transmute::<
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                *const c_char,
-            ),
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(reentrant_logger)
-    };
+    let logger = unsafe { std::mem::transmute::<Fixed, Variadic>(reentrant_logger) };
     let callbacks = fmi2CallbackFunctions {
         logger: Some(logger),
         allocateMemory: None,

@@ -147,7 +147,11 @@ impl<'a> Instance<'a> {
 
     /// Instantiated, set up at t = 0 and in initialisation mode.
     pub fn initialising(fmu: &'a Fmi2Binding, name: &str) -> Self {
-        let instance = Self::new(fmu, name);
+        Self::initialising_as(fmu, name, fmi2Type_fmi2CoSimulation)
+    }
+
+    fn initialising_as(fmu: &'a Fmi2Binding, name: &str, fmu_type: fmi2Type) -> Self {
+        let instance = Self::try_new(fmu, name, fmu_type, &guid(), false).expect("instantiates");
         // SAFETY: a live instance.
         unsafe {
             assert_eq!(fmu.fmi2SetupExperiment(instance.c, 0, 0.0, 0.0, 0, 0.0), OK);
@@ -182,13 +186,7 @@ impl<'a> Instance<'a> {
         model: i32,
         op: f64,
     ) -> Self {
-        let instance = Self::try_new(fmu, name, fmi2Type_fmi2ModelExchange, &guid(), false)
-            .expect("instantiates for Model Exchange");
-        // SAFETY: a live instance.
-        unsafe {
-            assert_eq!(fmu.fmi2SetupExperiment(instance.c, 0, 0.0, 0.0, 0, 0.0), OK);
-            assert_eq!(fmu.fmi2EnterInitializationMode(instance.c), OK);
-        }
+        let instance = Self::initialising_as(fmu, name, fmi2Type_fmi2ModelExchange);
         assert_eq!(instance.set_reals(&[FS, FD, OP], &[fs, fd, op]), OK);
         assert_eq!(instance.set_integers(&[MODEL], &[model]), OK);
         // SAFETY: a live instance.

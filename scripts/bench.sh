@@ -1,15 +1,23 @@
 #!/usr/bin/env bash
-# Speed and memory, measured (not asserted): criterion benches of the C API against a minimal
-# model and of hour-long steps, the instance harness (memory, 10,000 instantiate/free), and
-# fmpy on the ISA suite beside a pythonfmu FMU. Writes target/bench/summary.md.
+# Speed and memory, measured (not asserted): criterion benches of the C API against the floor
+# (the same three C calls on a minimal model), callgrind instruction counts, hour-long steps,
+# the instance harness (memory, 10,000 instantiate/free), and fmpy on the ISA suite beside a
+# pythonfmu FMU. Writes target/bench/summary.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-# The benches load the release cdylib in target/release/, which `cargo bench` does not rebuild.
-cargo build --release
+# The benches load the release cdylibs in target/release/ (the FMU's and the floor's, from
+# benches/floor), which `cargo bench` does not rebuild.
+cargo build --release --workspace
 cargo run --release -p packaging
 mkdir -p target/bench
 cargo bench --bench c_api
+# Instructions per sample (callgrind), the floor beside the FMU.
+command -v valgrind >/dev/null || {
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq && apt-get install -y -qq valgrind >/dev/null
+}
+.venv/bin/python python/bench/instructions.py
 cargo bench --bench instances | tail -1 > target/bench/instances.json
 .venv/bin/python python/bench/fmpy_isa.py
 .venv/bin/python python/bench/summary.py

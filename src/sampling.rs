@@ -13,8 +13,10 @@ fn tolerance(t: f64, ts: f64) -> f64 {
 /// The largest n with n·Ts <= t (within the tolerance).
 fn last_at_or_before(t: f64, ts: f64) -> i64 {
     let limit = t + tolerance(t, ts);
-    // The float quotient can be off by one either way; settle it against the instants.
-    let mut n = (limit / ts).floor() as i64;
+    // The float quotient can be off by one either way (and truncation rounds negative
+    // quotients up); settle it against the instants. Truncation, not floor(): floor is a libm
+    // call on baseline x86-64, and this runs on every step.
+    let mut n = (limit / ts) as i64;
     while (n as f64) * ts > limit {
         n -= 1;
     }

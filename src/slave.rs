@@ -26,8 +26,18 @@ impl fmt::Display for Refusal {
 
 pub type ValveResult<T> = Result<T, Refusal>;
 
-fn error<T>(message: impl Into<String>) -> ValveResult<T> {
-    Err(Refusal(message.into()))
+#[cold]
+#[inline(never)]
+fn error<T>(message: &'static str) -> ValveResult<T> {
+    Err(Refusal(message.to_string()))
+}
+
+/// A refusal whose message is built here, out of line: the callers are the hot entry points,
+/// and formatting inline would give each of them a large stack frame even when nothing fails.
+#[cold]
+#[inline(never)]
+fn refuse<T>(message: impl FnOnce() -> String) -> ValveResult<T> {
+    Err(Refusal(message()))
 }
 
 /// A parameter's value against the table: finite, and within its min and max where it has
@@ -53,14 +63,24 @@ fn check_range(var: &Variable, value: f64) -> ValveResult<()> {
     } else {
         String::new()
     };
-    error(format!(
-        "{} = {value} is invalid: it must be a finite number{bounds}{hint}",
-        var.name
+    refuse(|| {
+        format!(
+            "{} = {value} is invalid: it must be a finite number{bounds}{hint}",
+            var.name
+        )
+    })
+}
+
+#[cold]
+#[inline(never)]
+fn unknown_reference(vr: u32, var_type: VarType) -> Refusal {
+    Refusal(format!(
+        "unknown value reference {vr} for type {var_type:?}"
     ))
 }
 
 fn unsettable<T>(var: &Variable) -> ValveResult<T> {
-    error(format!("{} cannot be set", var.name))
+    refuse(|| format!("{} cannot be set", var.name))
 }
 
 /// The valve once initialised: validated friction and the chosen model's state.
@@ -111,7 +131,8 @@ impl Instants {
             } else {
                 (t, op)
             };
-            let held = ts > 0.0 && slope == 0.0;
+            // Only worth knowing when samples are left in this step to skip.
+            let held = ts > 0.0 && slope == 0.0 && n + 1 < end;
             let previous = held.then(|| running.valve.clone());
             let before = running.valve.output();
             let after = running.valve.sample(&running.friction, u);
@@ -221,18 +242,22 @@ impl Slave {
         if let Some(interface) = call.interface()
             && interface != self.interface
         {
-            return error(format!(
-                "a {interface} function, but this instance was instantiated for {}",
-                self.interface
-            ));
+            return refuse(|| {
+                format!(
+                    "a {interface} function, but this instance was instantiated for {}",
+                    self.interface
+                )
+            });
         }
         if call.allowed_in(self.state) {
             Ok(())
         } else {
-            error(format!(
-                "not allowed in state {} (illegal call sequence)",
-                self.state
-            ))
+            refuse(|| {
+                format!(
+                    "not allowed in state {} (illegal call sequence)",
+                    self.state
+                )
+            })
         }
     }
 
@@ -252,14 +277,14 @@ impl Slave {
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> ValveResult<()> {
         self.require(Call::SetupExperiment)?;
         if !start_time.is_finite() {
-            return error(format!("startTime = {start_time} is not finite"));
+            return refuse(|| format!("startTime = {start_time} is not finite"));
         }
         if let Some(stop) = stop_time
             && !(stop.is_finite() && stop >= start_time)
         {
-            return error(format!(
-                "stopTime = {stop} must be finite and >= startTime = {start_time}"
-            ));
+            return refuse(|| {
+                format!("stopTime = {stop} must be finite and >= startTime = {start_time}")
+            });
         }
         self.time = start_time;
         self.sampled_until = start_time;
@@ -279,24 +304,30 @@ impl Slave {
         let friction =
             Friction::new(self.fs, self.fd).map_err(|e| Refusal(format!("invalid fs/fd: {e}")))?;
         let Some(kind) = ModelKind::from_code(self.model) else {
-            return error(format!(
-                "model = {} is not a model: {}",
-                self.model,
-                ModelKind::listing()
-            ));
+            return refuse(|| {
+                format!(
+                    "model = {} is not a model: {}",
+                    self.model,
+                    ModelKind::listing()
+                )
+            });
         };
         if !self.op.is_finite() {
-            return error(format!(
-                "OP = {} is not finite; the valve cannot rest there",
-                self.op
-            ));
+            return refuse(|| {
+                format!(
+                    "OP = {} is not finite; the valve cannot rest there",
+                    self.op
+                )
+            });
         }
         if self.interface == Interface::ModelExchange && self.ts <= 0.0 {
-            return error(format!(
-                "Ts = {} has no meaning in Model Exchange (there are \
+            return refuse(|| {
+                format!(
+                    "Ts = {} has no meaning in Model Exchange (there are \
                  no communication steps to sample at): set Ts > 0, the valve's sample period",
-                self.ts
-            ));
+                    self.ts
+                )
+            });
         }
         self.running = Some(Running {
             friction,
@@ -326,22 +357,24 @@ impl Slave {
     /// Finds a variable and checks that it may be set now.
     fn settable(&self, vr: u32, var_type: VarType) -> ValveResult<&'static Variable> {
         let Some(var) = variables::find(vr, var_type) else {
-            return error(format!(
-                "unknown value reference {vr} for type {var_type:?}"
-            ));
+            return refuse(|| format!("unknown value reference {vr} for type {var_type:?}"));
         };
         match (var.causality, var.variability) {
-            (Causality::Output, _) => error(format!("{} is an output and cannot be set", var.name)),
+            (Causality::Output, _) => {
+                refuse(|| format!("{} is an output and cannot be set", var.name))
+            }
             (Causality::Parameter, Variability::Fixed)
                 if !matches!(
                     self.state,
                     MachineState::Instantiated | MachineState::InitializationMode
                 ) =>
             {
-                error(format!(
-                    "{} is a fixed parameter and cannot be set after initialisation (state {})",
-                    var.name, self.state
-                ))
+                refuse(|| {
+                    format!(
+                        "{} is a fixed parameter and cannot be set after initialisation (state {})",
+                        var.name, self.state
+                    )
+                })
             }
             _ => Ok(var),
         }
@@ -351,7 +384,7 @@ impl Slave {
         if vrs == values {
             Ok(())
         } else {
-            error(format!("{vrs} value references but {values} values"))
+            refuse(|| format!("{vrs} value references but {values} values"))
         }
     }
 
@@ -407,17 +440,15 @@ impl Slave {
         Self::lengths_match(vrs.len(), orders.len())?;
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
             if vr != vr::OP {
-                return error(format!(
-                    "value reference {vr} is not OP (1), the only input"
-                ));
+                return refuse(|| format!("value reference {vr} is not OP (1), the only input"));
             }
             if order != 1 {
-                return error(format!(
-                    "derivative order {order} of OP is not supported (only 1)"
-                ));
+                return refuse(|| {
+                    format!("derivative order {order} of OP is not supported (only 1)")
+                });
             }
             if !value.is_finite() {
-                return error(format!("dOP/dt = {value} is not a finite number"));
+                return refuse(|| format!("dOP/dt = {value} is not a finite number"));
             }
         }
         if let Some(&value) = values.last() {
@@ -452,7 +483,7 @@ impl Slave {
         match vrs.first() {
             Some(&vr) => {
                 let var = self.settable(vr, VarType::Boolean)?;
-                error(format!("{} cannot be set", var.name))
+                refuse(|| format!("{} cannot be set", var.name))
             }
             None => Ok(()),
         }
@@ -497,7 +528,7 @@ impl Slave {
     }
 
     /// Reads `values` through `read`; all or nothing: nothing is written unless every
-    /// reference is known.
+    /// reference is in the table (and a table entry without a getter is refused too).
     fn get<T>(
         vrs: &[u32],
         values: &mut [T],
@@ -506,15 +537,14 @@ impl Slave {
     ) -> ValveResult<()> {
         Self::lengths_match(vrs.len(), values.len())?;
         for &vr in vrs {
-            if read(vr).is_none() || variables::find(vr, var_type).is_none() {
-                return error(format!(
-                    "unknown value reference {vr} for type {var_type:?}"
-                ));
+            if variables::find(vr, var_type).is_none() {
+                return Err(unknown_reference(vr, var_type));
             }
         }
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
-            if let Some(v) = read(vr) {
-                *value = v;
+            match read(vr) {
+                Some(v) => *value = v,
+                None => return Err(unknown_reference(vr, var_type)),
             }
         }
         Ok(())
@@ -547,47 +577,51 @@ impl Slave {
     ) -> ValveResult<()> {
         self.require(Call::DoStep)?;
         if !(h.is_finite() && h > 0.0) {
-            return error(format!(
-                "communicationStepSize = {h} must be a finite number > 0"
-            ));
+            return refuse(|| format!("communicationStepSize = {h} must be a finite number > 0"));
         }
         if !t.is_finite() || (t - self.time).abs() > time_tolerance(self.time) {
-            return error(format!(
-                "currentCommunicationPoint = {t} does not match the FMU's time {}",
-                self.time
-            ));
+            return refuse(|| {
+                format!(
+                    "currentCommunicationPoint = {t} does not match the FMU's time {}",
+                    self.time
+                )
+            });
         }
         // Without a stop time nothing else bounds the end: an infinite time would make every
         // later communication point match.
         if !(t + h).is_finite() {
-            return error(format!(
-                "the step's end t + h = {t} + {h} is not a finite time"
-            ));
+            return refuse(|| format!("the step's end t + h = {t} + {h} is not a finite time"));
         }
         if let Some(stop) = self.stop_time
             && t + h > stop + time_tolerance(stop)
         {
-            return error(format!(
-                "the step to {} passes the stop time {stop} of the experiment",
-                t + h
-            ));
+            return refuse(|| {
+                format!(
+                    "the step to {} passes the stop time {stop} of the experiment",
+                    t + h
+                )
+            });
         }
         if !self.op.is_finite() {
-            return error(format!(
-                "OP = {} at t = {t} is not finite; the valve state is unchanged",
-                self.op
-            ));
+            return refuse(|| {
+                format!(
+                    "OP = {} at t = {t} is not finite; the valve state is unchanged",
+                    self.op
+                )
+            });
         }
         let (op, slope, ts) = (self.op, self.op_slope, self.ts);
         let samples = if ts > 0.0 {
             match samples_in(t, h, ts) {
                 Some(samples) => samples,
                 None => {
-                    return error(format!(
-                        "the step ({t}, {}] lies too many sample periods Ts = {ts} \
+                    return refuse(|| {
+                        format!(
+                            "the step ({t}, {}] lies too many sample periods Ts = {ts} \
                          from 0 for exact sample instants",
-                        t + h
-                    ));
+                            t + h
+                        )
+                    });
                 }
             }
         } else {
@@ -595,17 +629,21 @@ impl Slave {
         };
         if slope != 0.0 && ts > 0.0 {
             if !(op + slope * h).is_finite() {
-                return error(format!(
-                    "OP = {op} extrapolated with dOP/dt = {slope} over h = {h} is \
+                return refuse(|| {
+                    format!(
+                        "OP = {op} extrapolated with dOP/dt = {slope} over h = {h} is \
                      not finite"
-                ));
+                    )
+                });
             }
             if samples.end - samples.start > MAX_VARYING_SAMPLES_PER_STEP {
-                return error(format!(
-                    "h = {h} holds {} samples of Ts = {ts} with OP varying, more \
+                return refuse(|| {
+                    format!(
+                        "h = {h} holds {} samples of Ts = {ts} with OP varying, more \
                      than {MAX_VARYING_SAMPLES_PER_STEP}; split the step",
-                    samples.end - samples.start
-                ));
+                        samples.end - samples.start
+                    )
+                });
             }
         }
         let Some(running) = self.running.as_mut() else {
@@ -629,10 +667,12 @@ impl Slave {
     pub fn set_time(&mut self, time: f64) -> ValveResult<()> {
         self.require(Call::SetTime)?;
         if !time.is_finite() || time < self.sampled_until - time_tolerance(self.sampled_until) {
-            return error(format!(
-                "time = {time} must be finite and not before the last event at {}",
-                self.sampled_until
-            ));
+            return refuse(|| {
+                format!(
+                    "time = {time} must be finite and not before the last event at {}",
+                    self.sampled_until
+                )
+            });
         }
         self.time = time;
         Ok(())
@@ -660,10 +700,12 @@ impl Slave {
     pub fn no_continuous_states(&self, call: Call, n: usize) -> ValveResult<()> {
         self.require(call)?;
         if n != 0 {
-            return error(format!(
-                "{n} elements asked for, but StictionValve has no continuous states and no \
+            return refuse(|| {
+                format!(
+                    "{n} elements asked for, but StictionValve has no continuous states and no \
                  event indicators"
-            ));
+                )
+            });
         }
         Ok(())
     }
@@ -683,16 +725,20 @@ impl Slave {
         self.require(Call::NewDiscreteStates)?;
         let (from, to, ts, op) = (self.sampled_until, self.time, self.ts, self.op);
         let Some(samples) = samples_in(from, to - from, ts) else {
-            return error(format!(
-                "t = {to} lies too many sample periods Ts = {ts} from 0 \
+            return refuse(|| {
+                format!(
+                    "t = {to} lies too many sample periods Ts = {ts} from 0 \
                  for exact sample instants"
-            ));
+                )
+            });
         };
         if !samples.is_empty() && !op.is_finite() {
-            return error(format!(
-                "OP = {op} at t = {to} is not finite; the valve state is \
+            return refuse(|| {
+                format!(
+                    "OP = {op} at t = {to} is not finite; the valve state is \
                  unchanged"
-            ));
+                )
+            });
         }
         let Some(running) = self.running.as_mut() else {
             return error("the valve was not initialised");
@@ -720,10 +766,12 @@ impl Slave {
     /// is refused: its machine states mean nothing here.
     pub fn restore(&mut self, snapshot: &Slave) -> ValveResult<()> {
         if snapshot.interface != self.interface {
-            return error(format!(
-                "the state was saved by a {} instance; this one is {}",
-                snapshot.interface, self.interface
-            ));
+            return refuse(|| {
+                format!(
+                    "the state was saved by a {} instance; this one is {}",
+                    snapshot.interface, self.interface
+                )
+            });
         }
         *self = snapshot.clone();
         Ok(())

@@ -20,16 +20,26 @@ def mean_ns(group, bench):
 
 def main():
     floor = mean_ns("sample", "floor")
-    fmu = mean_ns("sample", "fmu_c_api")
+    ts0 = mean_ns("sample", "fmu_ts_0")
+    ts_default = mean_ns("sample", "fmu_ts_default")
+    instructions = json.loads((OUT / "instructions.json").read_text())
     calls = {name: mean_ns("call", name) for name in ("fmi2SetReal", "fmi2DoStep", "fmi2GetReal")}
     held = mean_ns("hour_at_ts_0.01", "op_held")
     varying = mean_ns("hour_at_ts_0.01", "op_varying")
     instances = json.loads((OUT / "instances.json").read_text())
     fmpy = json.loads((OUT / "fmpy.json").read_text())
+    ratio = lambda loop: instructions[loop] / instructions["floor"]  # noqa: E731
     rows = [
-        ("one sample through the C API (fmi2SetReal + fmi2DoStep + fmi2GetReal)",
-         f"{fmu:.1f} ns", f"{fmu / floor:.2f}x the floor"),
-        ("the same loop on a minimal revised model (the floor)", f"{floor:.1f} ns", "1x"),
+        ("one sample through the C API (fmi2SetReal + fmi2DoStep + fmi2GetReal), Ts = 0",
+         f"{ts0:.1f} ns",
+         f"{ts0 / floor:.2f}x the floor; {instructions['fmu_ts_0']:.0f} instructions "
+         f"({ratio('fmu_ts_0'):.1f}x)"),
+        ("the same at the default Ts = 0.01 s, h = Ts (one sample per step)",
+         f"{ts_default:.1f} ns",
+         f"{ts_default / floor:.2f}x the floor; {instructions['fmu_ts_default']:.0f} "
+         f"instructions ({ratio('fmu_ts_default'):.1f}x)"),
+        ("the floor: the revised model alone behind the same three C functions, same calls",
+         f"{floor:.1f} ns", f"1x; {instructions['floor']:.0f} instructions"),
         *((f"`{name}` alone", f"{ns:.1f} ns", "") for name, ns in calls.items()),
         ("an hour at Ts = 0.01 s in one fmi2DoStep, OP held (fixed point)",
          f"{held / 1e3:.2f} µs", "instantiate and initialise included"),

@@ -4,7 +4,7 @@
 //! with the instance ([`Outbox`]): a master that calls the FMU from inside its logger (allowed
 //! by nothing, done by some) then meets an instance that no other call is using.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::ffi::{CString, c_char};
 
 use fmi_sys::fmi2::{
@@ -29,6 +29,8 @@ pub struct Logger {
     enabled: [bool; LOG_CATEGORIES.len()],
     /// Messages of the call in progress, not yet handed to the master.
     pending: RefCell<Vec<Message>>,
+    /// Whether `pending` has any: asked after every call, so a plain flag.
+    queued: Cell<bool>,
 }
 
 struct Message {
@@ -100,6 +102,7 @@ impl Logger {
             instance_name: c_string(instance_name),
             enabled,
             pending: RefCell::new(Vec::new()),
+            queued: Cell::new(false),
         }
     }
 
@@ -138,11 +141,17 @@ impl Logger {
             category,
             text: message.to_string(),
         });
+        self.queued.set(true);
     }
 
     /// The queued messages, to deliver once the call is done with the instance; `None` (and
     /// no allocation) when there are none.
+    #[inline]
     pub fn outbox(&self) -> Option<Outbox> {
+        // Asked after every call: most have nothing to say.
+        if !self.queued.replace(false) {
+            return None;
+        }
         let messages = std::mem::take(&mut *self.pending.borrow_mut());
         (!messages.is_empty()).then(|| Outbox {
             callback: self.callback,

@@ -30,8 +30,14 @@ fn fmu_loop<'a>(
     // SAFETY: a live instance in initialisation mode.
     unsafe { fmu.fmi2ExitInitializationMode(valve.c) };
     // SAFETY: the FMU's library exports the three functions; `valve.c` is its instance.
-    let sample_loop =
-        unsafe { SampleLoop::new(&library_path(), FMU_NAMES, valve.c, (OP, MV, 0.01)) };
+    let sample_loop = unsafe {
+        SampleLoop::new(
+            &sample_loop::shipped_library(&library_path()),
+            FMU_NAMES,
+            valve.c,
+            (OP, MV, 0.01),
+        )
+    };
     (valve, sample_loop)
 }
 
@@ -53,7 +59,8 @@ fn bench_loop(
 }
 
 fn one_sample(c: &mut Criterion) {
-    let fmu = load();
+    let shipped = sample_loop::shipped_library(&library_path());
+    let fmu = load_from(&shipped);
     let mut group = c.benchmark_group("sample");
     let floor = sample_loop::floor(&library_path(), 0.01);
     bench_loop(&mut group, "floor", &floor);
@@ -89,7 +96,8 @@ fn one_sample(c: &mut Criterion) {
 fn hour_in_one_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("hour_at_ts_0.01");
     group.sample_size(20);
-    let fmu = load();
+    let shipped = sample_loop::shipped_library(&library_path());
+    let fmu = load_from(&shipped);
     for (name, slope) in [("op_held", 0.0), ("op_varying", 0.02)] {
         group.bench_function(name, |b| {
             b.iter(|| {

@@ -20,7 +20,8 @@ fn main() {
         eprintln!("usage: instructions floor|fmu_ts_0|fmu_ts_default N");
         std::process::exit(2);
     };
-    let fmu = load();
+    let shipped = sample_loop::shipped_library(&library_path());
+    let fmu = load_from(&shipped);
     let valve = Instance::initialising(&fmu, "instructions");
     let sample_loop = match which.as_str() {
         "floor" => sample_loop::floor(&library_path(), 0.01),
@@ -30,7 +31,12 @@ fn main() {
             // SAFETY: a live instance in initialisation mode; the library exports the three.
             unsafe {
                 fmu.fmi2ExitInitializationMode(valve.c);
-                SampleLoop::new(&library_path(), FMU_NAMES, valve.c, (OP, MV, 0.01))
+                SampleLoop::new(
+                    &sample_loop::shipped_library(&library_path()),
+                    FMU_NAMES,
+                    valve.c,
+                    (OP, MV, 0.01),
+                )
             }
         }
         other => {

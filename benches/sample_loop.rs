@@ -74,9 +74,28 @@ pub fn op_table() -> Vec<f64> {
         .collect()
 }
 
-/// The floor's shared library, next to the FMU's in target/<profile>/.
-pub fn floor_library(fmu_library: &Path) -> std::path::PathBuf {
-    fmu_library.with_file_name(format!(
+/// The FMU library as shipped: the packager's cdylib-only build for this machine (in
+/// target/<triple>/release/, what goes into binaries/linux64/), not the cdylib built beside the
+/// rlib in target/release/, whose Rust functions stay exported and are called through the GOT.
+pub fn shipped_library(cargo_library: &Path) -> std::path::PathBuf {
+    let release = cargo_library.parent().expect("target/release");
+    let target = release.parent().expect("target");
+    let triple = format!("{}-unknown-linux-gnu", std::env::consts::ARCH);
+    let path = target
+        .join(triple)
+        .join("release")
+        .join(cargo_library.file_name().expect("file"));
+    assert!(
+        path.exists(),
+        "{} is missing: run `cargo run --release -p packaging` first (scripts/bench.sh does)",
+        path.display()
+    );
+    path
+}
+
+/// The floor's shared library, in target/release/ (`cargo build --release -p valve-floor`).
+pub fn floor_library(cargo_library: &Path) -> std::path::PathBuf {
+    cargo_library.with_file_name(format!(
         "{}valve_floor{}",
         std::env::consts::DLL_PREFIX,
         std::env::consts::DLL_SUFFIX

@@ -10,20 +10,27 @@ fn tolerance(t: f64, ts: f64) -> f64 {
     (1e-9 * t.abs().max(1.0)).min(1e-3 * ts)
 }
 
-/// The largest n with n·Ts <= t (within the tolerance).
-fn last_at_or_before(t: f64, ts: f64) -> i64 {
+/// The largest n with n·Ts <= t (within the tolerance); `None` when it would be more than
+/// [`MAX_SAMPLE_INDEX`] (or t is not finite): instants that far out are not exact floats.
+fn last_at_or_before(t: f64, ts: f64) -> Option<i64> {
     let limit = t + tolerance(t, ts);
+    let quotient = limit / ts;
+    // One compare refuses NaN, infinities and indices beyond exact floats.
+    let exact = quotient.abs() <= MAX_SAMPLE_INDEX;
+    if !exact {
+        return None;
+    }
     // The float quotient can be off by one either way (and truncation rounds negative
     // quotients up); settle it against the instants. Truncation, not floor(): floor is a libm
     // call on baseline x86-64, and this runs on every step.
-    let mut n = (limit / ts) as i64;
+    let mut n = quotient as i64;
     while (n as f64) * ts > limit {
         n -= 1;
     }
     while ((n + 1) as f64) * ts <= limit {
         n += 1;
     }
-    n
+    Some(n)
 }
 
 /// Sample indices beyond this are not exact in a float (2^52), so instants would blur.
@@ -32,22 +39,15 @@ pub const MAX_SAMPLE_INDEX: f64 = 4_503_599_627_370_496.0;
 /// The sample indices n with t < n·Ts <= t + h; `None` when t or t + h lies more than
 /// [`MAX_SAMPLE_INDEX`] sample periods from 0.
 pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
-    let end = t + h;
-    if !(t / ts).is_finite()
-        || !(end / ts).is_finite()
-        || (t / ts).abs() > MAX_SAMPLE_INDEX
-        || (end / ts).abs() > MAX_SAMPLE_INDEX
-    {
-        return None;
-    }
-    let first = last_at_or_before(t, ts) + 1;
-    let last = last_at_or_before(end, ts);
+    let first = last_at_or_before(t, ts)? + 1;
+    let last = last_at_or_before(t + h, ts)?;
     Some(first..(last + 1).max(first))
 }
 
 /// The first instant n·Ts after t (beyond the tolerance): Model Exchange's next time event.
 pub fn next_instant_after(t: f64, ts: f64) -> f64 {
-    (last_at_or_before(t, ts) + 1) as f64 * ts
+    // Beyond exact instants (refused by every step and event) there is no next one to name.
+    last_at_or_before(t, ts).map_or(f64::INFINITY, |n| (n + 1) as f64 * ts)
 }
 
 #[cfg(test)]

@@ -26,6 +26,13 @@ impl fmt::Display for Refusal {
 
 pub type ValveResult<T> = Result<T, Refusal>;
 
+/// A finite number, by one float compare (NaN fails it): `f64::is_finite` is integer work on
+/// the bits, and the step asks this several times.
+#[inline]
+fn finite(x: f64) -> bool {
+    x.abs() < f64::INFINITY
+}
+
 #[cold]
 #[inline(never)]
 fn error<T>(message: &'static str) -> ValveResult<T> {
@@ -42,6 +49,7 @@ fn refuse<T>(message: impl FnOnce() -> String) -> ValveResult<T> {
 
 /// A parameter's value against the table: finite, and within its min and max where it has
 /// them. Inputs are not checked here: a NaN OP is refused by the sample that would use it.
+#[inline]
 fn check_range(var: &Variable, value: f64) -> ValveResult<()> {
     if var.causality != Causality::Parameter {
         return Ok(());
@@ -51,6 +59,12 @@ fn check_range(var: &Variable, value: f64) -> ValveResult<()> {
     if value.is_finite() && !below && !above {
         return Ok(());
     }
+    Err(out_of_range(var, value))
+}
+
+#[cold]
+#[inline(never)]
+fn out_of_range(var: &Variable, value: f64) -> Refusal {
     let mut bounds = String::new();
     if let Some(min) = var.min {
         bounds.push_str(&format!(" >= {min}"));
@@ -63,12 +77,10 @@ fn check_range(var: &Variable, value: f64) -> ValveResult<()> {
     } else {
         String::new()
     };
-    refuse(|| {
-        format!(
-            "{} = {value} is invalid: it must be a finite number{bounds}{hint}",
-            var.name
-        )
-    })
+    Refusal(format!(
+        "{} = {value} is invalid: it must be a finite number{bounds}{hint}",
+        var.name
+    ))
 }
 
 #[cold]
@@ -576,10 +588,14 @@ impl Slave {
         mut on_event: impl FnMut(StepEvent),
     ) -> ValveResult<()> {
         self.require(Call::DoStep)?;
-        if !(h.is_finite() && h > 0.0) {
+        // Finiteness by float compares (NaN fails every one): `is_finite` is integer work on
+        // the bits, and these run on every step.
+        let positive = h > 0.0;
+        if !(positive && finite(h)) {
             return refuse(|| format!("communicationStepSize = {h} must be a finite number > 0"));
         }
-        if !t.is_finite() || (t - self.time).abs() > time_tolerance(self.time) {
+        let on_time = (t - self.time).abs() <= time_tolerance(self.time);
+        if !on_time {
             return refuse(|| {
                 format!(
                     "currentCommunicationPoint = {t} does not match the FMU's time {}",
@@ -589,7 +605,7 @@ impl Slave {
         }
         // Without a stop time nothing else bounds the end: an infinite time would make every
         // later communication point match.
-        if !(t + h).is_finite() {
+        if !finite(t + h) {
             return refuse(|| format!("the step's end t + h = {t} + {h} is not a finite time"));
         }
         if let Some(stop) = self.stop_time
@@ -602,7 +618,7 @@ impl Slave {
                 )
             });
         }
-        if !self.op.is_finite() {
+        if !finite(self.op) {
             return refuse(|| {
                 format!(
                     "OP = {} at t = {t} is not finite; the valve state is unchanged",

@@ -31,6 +31,8 @@ unsafe fn text(s: fmi2String) -> Option<String> {
     }
 }
 
+#[cold]
+#[inline(never)]
 fn null_argument(component: &mut Component, what: &str) -> fmi2Status {
     component.fail(&format!("{what} is a NULL pointer"))
 }

@@ -148,10 +148,17 @@ impl Logger {
     /// no allocation) when there are none.
     #[inline]
     pub fn outbox(&self) -> Option<Outbox> {
-        // Asked after every call: most have nothing to say.
-        if !self.queued.replace(false) {
-            return None;
+        // Asked after every call: most have nothing to say, so only the flag is inline.
+        if self.queued.replace(false) {
+            self.take_outbox()
+        } else {
+            None
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn take_outbox(&self) -> Option<Outbox> {
         let messages = std::mem::take(&mut *self.pending.borrow_mut());
         (!messages.is_empty()).then(|| Outbox {
             callback: self.callback,

@@ -40,7 +40,11 @@ pub fn library_path() -> PathBuf {
 }
 
 pub fn load() -> Fmi2Binding {
-    let path = library_path();
+    load_from(&library_path())
+}
+
+/// The FMU library at `path` (the benches load the packaged, cdylib-only build).
+pub fn load_from(path: &std::path::Path) -> Fmi2Binding {
     assert!(
         path.exists(),
         "{} is missing: `cargo test` does not build the cdylib; run `cargo build` first \

@@ -13,8 +13,14 @@ fn tolerance(t: f64, ts: f64) -> f64 {
 /// The largest n with n·Ts <= t (within the tolerance); `None` when it would be more than
 /// [`MAX_SAMPLE_INDEX`] (or t is not finite): instants that far out are not exact floats.
 fn last_at_or_before(t: f64, ts: f64) -> Option<i64> {
+    last_at_or_before_with(t, ts, 1.0 / ts)
+}
+
+/// [`last_at_or_before`] with 1/Ts given: the estimate multiplies (the correction below makes
+/// the result exact either way), which spares a step its divisions.
+fn last_at_or_before_with(t: f64, ts: f64, inverse_ts: f64) -> Option<i64> {
     let limit = t + tolerance(t, ts);
-    let quotient = limit / ts;
+    let quotient = limit * inverse_ts;
     // One compare refuses NaN, infinities and indices beyond exact floats.
     let exact = quotient.abs() <= MAX_SAMPLE_INDEX;
     if !exact {
@@ -44,6 +50,39 @@ pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
     Some(first..(last + 1).max(first))
 }
 
+/// What the last step or event left for the next one: the first sample index after the time
+/// sampled up to, and 1/Ts. A cache, not state: it is recomputed whenever its key (that time and
+/// Ts) differs, so copies and comparisons of the slave ignore it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SampleCache {
+    key: Option<(u64, u64)>,
+    next: i64,
+    inverse_ts: f64,
+}
+
+impl PartialEq for SampleCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl SampleCache {
+    /// The same as [`samples_in`]`(from, to - from, ts)`, the instants in (from, to]; it
+    /// remembers where it ended, so the next call from there divides nothing.
+    pub fn samples(&mut self, from: f64, to: f64, ts: f64) -> Option<Range<i64>> {
+        let key = (from.to_bits(), ts.to_bits());
+        if self.key != Some(key) {
+            self.inverse_ts = 1.0 / ts;
+            self.next = last_at_or_before_with(from, ts, self.inverse_ts)? + 1;
+        }
+        let last = last_at_or_before_with(to, ts, self.inverse_ts)?;
+        let range = self.next..(last + 1).max(self.next);
+        self.key = Some((to.to_bits(), key.1));
+        self.next = range.end;
+        Some(range)
+    }
+}
+
 /// The first instant n·Ts after t (beyond the tolerance): Model Exchange's next time event.
 pub fn next_instant_after(t: f64, ts: f64) -> f64 {
     // Beyond exact instants (refused by every step and event) there is no next one to name.
@@ -53,6 +92,20 @@ pub fn next_instant_after(t: f64, ts: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cache_gives_what_samples_in_gives_over_drifting_uneven_steps() {
+        let mut cache = SampleCache::default();
+        let (mut t, ts) = (0.0, 0.01);
+        for k in 0..20_000 {
+            let h = [0.001, 0.03, 0.05, 0.02, 0.01, 0.0049][k % 6];
+            assert_eq!(cache.samples(t, t + h, ts), samples_in(t, h, ts), "step {k} at t = {t}");
+            t += h;
+        }
+        // A jump elsewhere (a restored state) is recomputed, not continued.
+        assert_eq!(cache.samples(0.5, 0.52, ts), samples_in(0.5, 0.02, ts));
+        assert_eq!(cache.samples(0.0, 0.01, 0.02), samples_in(0.0, 0.01, 0.02));
+    }
 
     #[test]
     fn the_next_event_is_the_next_instant() {

@@ -220,6 +220,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
         running,
         interface,
         sampled_until,
+        samples: Default::default(),
     })
 }
 

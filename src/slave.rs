@@ -6,7 +6,7 @@
 use std::fmt;
 
 use crate::model::{Friction, ModelKind, Output, Valve};
-use crate::sampling::{next_instant_after, samples_in};
+use crate::sampling::{SampleCache, next_instant_after};
 use crate::state_machine::{Call, Interface, MachineState};
 use crate::variables::{
     self, Causality, DEFAULT_FD, DEFAULT_FS, DEFAULT_MODEL, DEFAULT_OP, DEFAULT_TS, VarType,
@@ -188,6 +188,8 @@ pub struct Slave {
     pub(crate) interface: Interface,
     /// Model Exchange: the sample instants up to this time have been taken.
     pub(crate) sampled_until: f64,
+    /// Where the next step's samples start (a cache: not saved, not compared).
+    pub(crate) samples: SampleCache,
 }
 
 /// What an event iteration (Model Exchange) reports: the valve has no continuous states and never asks to
@@ -229,6 +231,7 @@ impl Slave {
             running: None,
             interface,
             sampled_until: 0.0,
+            samples: SampleCache::default(),
         }
     }
 
@@ -628,7 +631,7 @@ impl Slave {
         }
         let (op, slope, ts) = (self.op, self.op_slope, self.ts);
         let samples = if ts > 0.0 {
-            match samples_in(t, h, ts) {
+            match self.samples.samples(t, t + h, ts) {
                 Some(samples) => samples,
                 None => {
                     return refuse(|| {
@@ -740,7 +743,7 @@ impl Slave {
     ) -> ValveResult<EventInfo> {
         self.require(Call::NewDiscreteStates)?;
         let (from, to, ts, op) = (self.sampled_until, self.time, self.ts, self.op);
-        let Some(samples) = samples_in(from, to - from, ts) else {
+        let Some(samples) = self.samples.samples(from, to, ts) else {
             return refuse(|| {
                 format!(
                     "t = {to} lies too many sample periods Ts = {ts} from 0 \

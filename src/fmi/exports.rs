@@ -608,7 +608,7 @@ pub unsafe extern "C" fn fmi2DoStep(
             communication_step_size,
             |event| {
                 if log_events {
-                    logger.event(&describe(event));
+                    log_step_event(logger, event);
                 }
             },
         );
@@ -616,8 +616,15 @@ pub unsafe extern "C" fn fmi2DoStep(
     })
 }
 
+/// Logs a step event: out of line, so that a step's hot path carries no formatting.
+#[cold]
+#[inline(never)]
+pub(super) fn log_step_event(logger: &Logger, event: StepEvent) {
+    logger.event(&describe(event));
+}
+
 /// A step event as a log line.
-pub(super) fn describe(event: StepEvent) -> String {
+fn describe(event: StepEvent) -> String {
     match event {
         StepEvent::Changed {
             time,

@@ -6,7 +6,7 @@ use fmi_sys::fmi2::{
 };
 
 use super::component::guard;
-use super::exports::describe;
+use super::exports::log_step_event;
 use crate::state_machine::Call;
 
 /// # Safety
@@ -36,7 +36,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
         let log_events = logger.events_enabled();
         let result = component.slave.new_discrete_states(|event| {
             if log_events {
-                logger.event(&describe(event));
+                log_step_event(logger, event);
             }
         });
         match result {

@@ -16,7 +16,15 @@ use crate::variables::{
 /// A refused call: the message says which variable and why (the FMI layer adds the function's
 /// name). Nothing was changed.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Refusal(pub String);
+pub struct Refusal(pub Box<String>);
+
+/// A thin pointer, so that a `ValveResult<()>` fits in one register: every entry point returns
+/// one, and nearly always `Ok`.
+impl From<String> for Refusal {
+    fn from(message: String) -> Self {
+        Refusal(Box::new(message))
+    }
+}
 
 impl fmt::Display for Refusal {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -36,7 +44,7 @@ fn finite(x: f64) -> bool {
 #[cold]
 #[inline(never)]
 fn error<T>(message: &'static str) -> ValveResult<T> {
-    Err(Refusal(message.to_string()))
+    Err(Refusal(Box::new(message.to_string())))
 }
 
 /// A refusal whose message is built here, out of line: the callers are the hot entry points,
@@ -44,7 +52,7 @@ fn error<T>(message: &'static str) -> ValveResult<T> {
 #[cold]
 #[inline(never)]
 fn refuse<T>(message: impl FnOnce() -> String) -> ValveResult<T> {
-    Err(Refusal(message()))
+    Err(Refusal(Box::new(message())))
 }
 
 /// A parameter's value against the table: finite, and within its min and max where it has
@@ -77,7 +85,7 @@ fn out_of_range(var: &Variable, value: f64) -> Refusal {
     } else {
         String::new()
     };
-    Refusal(format!(
+    Refusal::from(format!(
         "{} = {value} is invalid: it must be a finite number{bounds}{hint}",
         var.name
     ))
@@ -86,7 +94,7 @@ fn out_of_range(var: &Variable, value: f64) -> Refusal {
 #[cold]
 #[inline(never)]
 fn unknown_reference(vr: u32, var_type: VarType) -> Refusal {
-    Refusal(format!(
+    Refusal::from(format!(
         "unknown value reference {vr} for type {var_type:?}"
     ))
 }
@@ -317,7 +325,7 @@ impl Slave {
     pub fn exit_initialization_mode(&mut self) -> ValveResult<()> {
         self.require(Call::ExitInitializationMode)?;
         let friction =
-            Friction::new(self.fs, self.fd).map_err(|e| Refusal(format!("invalid fs/fd: {e}")))?;
+            Friction::new(self.fs, self.fd).map_err(|e| Refusal::from(format!("invalid fs/fd: {e}")))?;
         let Some(kind) = ModelKind::from_code(self.model) else {
             return refuse(|| {
                 format!(

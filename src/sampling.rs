@@ -99,7 +99,11 @@ mod tests {
         let (mut t, ts) = (0.0, 0.01);
         for k in 0..20_000 {
             let h = [0.001, 0.03, 0.05, 0.02, 0.01, 0.0049][k % 6];
-            assert_eq!(cache.samples(t, t + h, ts), samples_in(t, h, ts), "step {k} at t = {t}");
+            assert_eq!(
+                cache.samples(t, t + h, ts),
+                samples_in(t, h, ts),
+                "step {k} at t = {t}"
+            );
             t += h;
         }
         // A jump elsewhere (a restored state) is recomputed, not continued.

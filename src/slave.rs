@@ -324,8 +324,8 @@ impl Slave {
     /// Checks every parameter and puts the valve at rest at the initial OP.
     pub fn exit_initialization_mode(&mut self) -> ValveResult<()> {
         self.require(Call::ExitInitializationMode)?;
-        let friction =
-            Friction::new(self.fs, self.fd).map_err(|e| Refusal::from(format!("invalid fs/fd: {e}")))?;
+        let friction = Friction::new(self.fs, self.fd)
+            .map_err(|e| Refusal::from(format!("invalid fs/fd: {e}")))?;
         let Some(kind) = ModelKind::from_code(self.model) else {
             return refuse(|| {
                 format!(
@@ -550,8 +550,9 @@ impl Slave {
         }
     }
 
-    /// Reads `values` through `read`; all or nothing: nothing is written unless every
-    /// reference is in the table (and a table entry without a getter is refused too).
+    /// Reads `values` through `read`, the one accessor of the type (a unit test checks that it
+    /// knows every variable of the table). On an unknown reference the call fails; the values
+    /// before it may have been written, which a failed get allows.
     fn get<T>(
         vrs: &[u32],
         values: &mut [T],
@@ -559,11 +560,6 @@ impl Slave {
         read: impl Fn(u32) -> Option<T>,
     ) -> ValveResult<()> {
         Self::lengths_match(vrs.len(), values.len())?;
-        for &vr in vrs {
-            if variables::find(vr, var_type).is_none() {
-                return Err(unknown_reference(vr, var_type));
-            }
-        }
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             match read(vr) {
                 Some(v) => *value = v,

@@ -67,9 +67,10 @@ def from_bits(text):
     return struct.unpack(">d", bytes.fromhex(text))[0]
 
 
-def master_input(names, guid, vrs, step, traces):
+def master_input(names, guid, vrs, step, traces, model_exchange=False):
     """The master's stdin: names to resolve, the run's set-up, then (model, fs, fd, ops)."""
     lines = [f"{len(names)} {' '.join(names)}",
+             f"{'me' if model_exchange else 'cs'} "
              f"{guid} {vrs['OP']} {vrs['MV']} {vrs['fs']} {vrs['fd']} {vrs['model']} "
              f"{bits(step)} {len(traces)}"]
     for model, fs, fd, ops in traces:

@@ -1,13 +1,14 @@
 /* A minimal FMI 2.0 Co-Simulation master, compiled for every platform the FMU ships (gcc,
  * MinGW-w64, aarch64 gcc) and run there (natively, under Wine, under qemu-user) by
  * tests/python/test_platforms.py. It loads the FMU's library, checks that every function named
- * on the first input line resolves, then runs the traces that follow, one Co-Simulation step
- * per OP sample, and prints MV after each step. Doubles travel as 16 hex digits of their bits,
- * so nothing is lost or rounded on the way.
+ * on the first input line resolves, then runs the traces that follow and prints MV for each OP
+ * sample. Co-Simulation: one step per OP sample, MV after each step. Model Exchange: the event
+ * loop of a Modelica tool, MV at rest and then after each time event k Ts with OP k set.
+ * Doubles travel as 16 hex digits of their bits, so nothing is lost or rounded on the way.
  *
  * usage: master LIBRARY < input
  * input:  <n names> name...
- *         <guid> <vr OP> <vr MV> <vr fs> <vr fd> <vr model> <step bits> <n traces>
+ *         <cs|me> <guid> <vr OP> <vr MV> <vr fs> <vr fd> <vr model> <step bits> <n traces>
  *         per trace: <model> <fs bits> <fd bits> <n samples> <OP bits>...
  * output: "missing NAME" for each name that does not resolve, then per trace one line of
  *         MV bits (one per sample). Exit status 1 on any FMI error. */
@@ -31,6 +32,11 @@ static void *symbol(library_t lib, const char *name) { return dlsym(lib, name); 
 #endif
 
 typedef void *component_t;
+typedef struct {
+  int new_discrete_states_needed, terminate_simulation, nominals_changed, states_changed;
+  int next_event_time_defined;
+  double next_event_time;
+} event_info_t;
 typedef unsigned int vr_t;
 typedef struct {
   void (*logger)(void *, const char *, int, const char *, const char *, ...);
@@ -95,6 +101,11 @@ int main(int argc, char **argv) {
   int (*get_real)(component_t, const vr_t *, size_t, double *);
   int (*set_integer)(component_t, const vr_t *, size_t, const int *);
   int (*do_step)(component_t, double, double, int);
+  int (*set_time)(component_t, double);
+  int (*enter_event_mode)(component_t), (*enter_continuous_time_mode)(component_t);
+  int (*new_discrete_states)(component_t, event_info_t *);
+  char mode[8];
+  int model_exchange;
 
   if (argc != 2) {
     fprintf(stderr, "usage: master LIBRARY < input\n");
@@ -120,13 +131,20 @@ int main(int argc, char **argv) {
   *(void **)&get_real = symbol(lib, "fmi2GetReal");
   *(void **)&set_integer = symbol(lib, "fmi2SetInteger");
   *(void **)&do_step = symbol(lib, "fmi2DoStep");
+  *(void **)&set_time = symbol(lib, "fmi2SetTime");
+  *(void **)&enter_event_mode = symbol(lib, "fmi2EnterEventMode");
+  *(void **)&enter_continuous_time_mode = symbol(lib, "fmi2EnterContinuousTimeMode");
+  *(void **)&new_discrete_states = symbol(lib, "fmi2NewDiscreteStates");
   if (!instantiate || !setup || !enter_init || !exit_init || !terminate || !free_instance ||
-      !set_real || !get_real || !set_integer || !do_step) {
+      !set_real || !get_real || !set_integer || !do_step || !set_time || !enter_event_mode ||
+      !enter_continuous_time_mode || !new_discrete_states) {
     fprintf(stderr, "master: the library lacks a function this master calls\n");
     return 1;
   }
-  if (scanf("%127s %u %u %u %u %u", guid, &vr_op, &vr_mv, &vr_fs, &vr_fd, &vr_model) != 6)
+  if (scanf("%7s %127s %u %u %u %u %u", mode, guid, &vr_op, &vr_mv, &vr_fs, &vr_fd,
+            &vr_model) != 7)
     return 2;
+  model_exchange = strcmp(mode, "me") == 0;
   step = read_double();
   if (scanf("%d", &n_traces) != 1) return 2;
   for (trace = 0; trace < n_traces; trace++) {
@@ -142,7 +160,8 @@ int main(int argc, char **argv) {
     op = malloc(sizeof *op * (size_t)n);
     if (!op) return 1;
     for (k = 0; k < n; k++) op[k] = read_double();
-    c = instantiate("valve", 1 /* fmi2CoSimulation */, guid, "file:///", &callbacks, 0, 0);
+    /* fmi2ModelExchange = 0, fmi2CoSimulation = 1 */
+    c = instantiate("valve", model_exchange ? 0 : 1, guid, "file:///", &callbacks, 0, 0);
     if (!c) {
       fprintf(stderr, "master: fmi2Instantiate returned NULL\n");
       return 1;
@@ -155,12 +174,39 @@ int main(int argc, char **argv) {
     CHECK(set_real(c, vrs, 3, start));
     CHECK(set_integer(c, &model_vr, 1, &model));
     CHECK(exit_init(c));
-    for (k = 0; k < n; k++) {
-      CHECK(set_real(c, &op_vr, 1, &op[k]));
-      CHECK(do_step(c, (double)k * step, step, 1));
+    if (model_exchange) {
+      event_info_t info;
+      do {
+        CHECK(new_discrete_states(c, &info));
+      } while (info.new_discrete_states_needed);
+      CHECK(enter_continuous_time_mode(c));
       CHECK(get_real(c, &mv_vr, 1, &mv));
-      if (k > 0) putchar(' ');
       print_double(mv);
+      for (k = 1; k < n; k++) {
+        if (!info.next_event_time_defined) {
+          fprintf(stderr, "master: no next time event announced\n");
+          return 1;
+        }
+        /* No continuous states: the integrator goes straight to the event. */
+        CHECK(set_time(c, info.next_event_time));
+        CHECK(set_real(c, &op_vr, 1, &op[k]));
+        CHECK(enter_event_mode(c));
+        do {
+          CHECK(new_discrete_states(c, &info));
+        } while (info.new_discrete_states_needed);
+        CHECK(get_real(c, &mv_vr, 1, &mv));
+        CHECK(enter_continuous_time_mode(c));
+        putchar(' ');
+        print_double(mv);
+      }
+    } else {
+      for (k = 0; k < n; k++) {
+        CHECK(set_real(c, &op_vr, 1, &op[k]));
+        CHECK(do_step(c, (double)k * step, step, 1));
+        CHECK(get_real(c, &mv_vr, 1, &mv));
+        if (k > 0) putchar(' ');
+        print_double(mv);
+      }
     }
     putchar('\n');
     CHECK(terminate(c));

@@ -1,7 +1,8 @@
 """Every binary in the archive (SPEC section 5), checked where it can run and inspected where it
 cannot: the C test master, built for each platform that runs here (natively, under Wine, under
-qemu-user), runs all five models on the 15 ISA cases and the Fig. 5 reversal and must give the
-Python reference's MV, and bit for bit the native binary's; every binary exports exactly the FMI
+qemu-user), runs all five models on the 15 ISA cases and the Fig. 5 reversal, through
+Co-Simulation and through Model Exchange's event loop, and must give the Python reference's MV,
+and bit for bit the native binary's; every binary exports exactly the FMI
 functions; the Linux ones need no glibc newer than their floor; the Windows DLL needs no MinGW
 runtime; the macOS file holds both slices with their minimum versions and a valid arm64
 ad-hoc signature."""
@@ -43,13 +44,12 @@ def library(fmu):
     return extract
 
 
-@pytest.fixture(scope="module")
-def master_runs(fmu, library):
-    """MV bits of the 80 traces on each runnable platform, computed once."""
+def run_all(fmu, library, model_exchange):
     md = read_model_description(str(fmu))
     vrs = {v.name: v.valueReference for v in md.modelVariables}
     traces = [(model, valve.fs, valve.fd, signal(test)[1]) for model, test, valve in TRACES]
-    stdin = platforms.master_input(TABLE["exports"], md.guid, vrs, suite.STEP, traces)
+    stdin = platforms.master_input(TABLE["exports"], md.guid, vrs, suite.STEP, traces,
+                                   model_exchange)
     runs = {}
     for folder in RUNNABLE:
         if folder not in TABLE["packaged"]:
@@ -58,6 +58,18 @@ def master_runs(fmu, library):
         master = platforms.build_master(platform)
         runs[folder] = platforms.run_master(platform, master, library(folder), stdin)
     return runs
+
+
+@pytest.fixture(scope="module")
+def master_runs(fmu, library):
+    """MV bits of the 80 traces on each runnable platform, Co-Simulation, computed once."""
+    return run_all(fmu, library, model_exchange=False)
+
+
+@pytest.fixture(scope="module")
+def me_runs(fmu, library):
+    """The same through Model Exchange's event loop (the default Ts = h = 0.01 s)."""
+    return run_all(fmu, library, model_exchange=True)
 
 
 def test_archive_holds_one_library_per_packaged_platform(fmu):
@@ -92,10 +104,26 @@ def test_master_gives_the_reference_mv(master_runs, folder):
 
 
 @pytest.mark.parametrize("folder", [f for f in RUNNABLE if PLATFORMS[f]["test_runner"]])
-def test_mv_is_bit_for_bit_that_of_the_native_binary(master_runs, folder):
+def test_mv_is_bit_for_bit_that_of_the_native_binary(master_runs, me_runs, folder):
     packaged(folder)
     packaged(NATIVE)
     assert master_runs[folder][1] == master_runs[NATIVE][1]
+    assert me_runs[folder][1] == me_runs[NATIVE][1]
+
+
+@pytest.mark.parametrize("folder", RUNNABLE)
+def test_model_exchange_gives_the_reference_mv(me_runs, folder):
+    packaged(folder)
+    _, runs = me_runs[folder]
+    assert len(runs) == len(TRACES)
+    for (model, test, valve), mv_bits in zip(TRACES, runs):
+        _, op = signal(test)
+        # Event k answers OP k; element 0 is the rest at OP(0).
+        expected = np.array(reference.MODELS[model](op, valve.fs, valve.fd))
+        mv = np.array([platforms.from_bits(b) for b in mv_bits])
+        assert len(mv) == len(expected), f"{suite.MODELS[model]} {test}/{valve.name}"
+        worst = np.max(np.abs(mv - expected))
+        assert worst < TOL, f"{suite.MODELS[model]} {test}/{valve.name}: {worst}"
 
 
 @pytest.mark.parametrize("folder", sorted(PLATFORMS))

@@ -173,12 +173,16 @@ impl<'a> Instance<'a> {
         model: i32,
         op: f64,
     ) -> Self {
-        let instance = Self::initialising(fmu, name);
-        assert_eq!(instance.set_reals(&[FS, FD, OP], &[fs, fd, op]), OK);
-        assert_eq!(instance.set_integers(&[MODEL], &[model]), OK);
+        Self::initialising(fmu, name).initialised(fs, fd, model, op)
+    }
+
+    /// From initialisation mode to a valve at rest at `op`.
+    fn initialised(self, fs: f64, fd: f64, model: i32, op: f64) -> Self {
+        assert_eq!(self.set_reals(&[FS, FD, OP], &[fs, fd, op]), OK);
+        assert_eq!(self.set_integers(&[MODEL], &[model]), OK);
         // SAFETY: a live instance.
-        assert_eq!(unsafe { fmu.fmi2ExitInitializationMode(instance.c) }, OK);
-        instance
+        assert_eq!(unsafe { self.fmu.fmi2ExitInitializationMode(self.c) }, OK);
+        self
     }
 
     /// A Model Exchange instance initialised at rest at `op`, in Event Mode at t = 0.
@@ -190,12 +194,7 @@ impl<'a> Instance<'a> {
         model: i32,
         op: f64,
     ) -> Self {
-        let instance = Self::initialising_as(fmu, name, fmi2Type_fmi2ModelExchange);
-        assert_eq!(instance.set_reals(&[FS, FD, OP], &[fs, fd, op]), OK);
-        assert_eq!(instance.set_integers(&[MODEL], &[model]), OK);
-        // SAFETY: a live instance.
-        assert_eq!(unsafe { fmu.fmi2ExitInitializationMode(instance.c) }, OK);
-        instance
+        Self::initialising_as(fmu, name, fmi2Type_fmi2ModelExchange).initialised(fs, fd, model, op)
     }
 
     /// Model Exchange: fmi2NewDiscreteStates; the next event time, or the failing status.

@@ -87,20 +87,27 @@ def test_master_resolves_every_fmi_function(master_runs, folder):
     assert missing == []
 
 
-@pytest.mark.parametrize("folder", RUNNABLE)
-def test_master_gives_the_reference_mv(master_runs, folder):
-    packaged(folder)
-    _, runs = master_runs[folder]
+def assert_reference(runs, model_exchange):
+    """Each trace's MV against the reference: in Co-Simulation mv[k] answers op[k] (the
+    reference's element 0 is the rest before the first sample); in Model Exchange event k
+    answers op[k] and element 0 is the rest at OP(0)."""
     assert len(runs) == len(TRACES)
     for (model, test, valve), mv_bits in zip(TRACES, runs):
         _, op = signal(test)
-        # mv[k] answers op[k]; the reference's element 0 is the rest before the first sample.
-        expected = np.array(reference.MODELS[model](np.r_[op[:1], op], valve.fs, valve.fd))[1:]
+        ops = op if model_exchange else np.r_[op[:1], op]
+        expected = np.array(reference.MODELS[model](ops, valve.fs, valve.fd))
+        expected = expected if model_exchange else expected[1:]
         mv = np.array([platforms.from_bits(b) for b in mv_bits])
         assert len(mv) == len(expected), f"{suite.MODELS[model]} {test}/{valve.name}"
         worst = np.max(np.abs(mv - expected))
         assert worst < TOL, f"{suite.MODELS[model]} {test}/{valve.name}: {worst}"
     assert max(np.ptp([platforms.from_bits(b) for b in run]) for run in runs) > 50.0
+
+
+@pytest.mark.parametrize("folder", RUNNABLE)
+def test_master_gives_the_reference_mv(master_runs, folder):
+    packaged(folder)
+    assert_reference(master_runs[folder][1], model_exchange=False)
 
 
 @pytest.mark.parametrize("folder", [f for f in RUNNABLE if PLATFORMS[f]["test_runner"]])
@@ -114,16 +121,7 @@ def test_mv_is_bit_for_bit_that_of_the_native_binary(master_runs, me_runs, folde
 @pytest.mark.parametrize("folder", RUNNABLE)
 def test_model_exchange_gives_the_reference_mv(me_runs, folder):
     packaged(folder)
-    _, runs = me_runs[folder]
-    assert len(runs) == len(TRACES)
-    for (model, test, valve), mv_bits in zip(TRACES, runs):
-        _, op = signal(test)
-        # Event k answers OP k; element 0 is the rest at OP(0).
-        expected = np.array(reference.MODELS[model](op, valve.fs, valve.fd))
-        mv = np.array([platforms.from_bits(b) for b in mv_bits])
-        assert len(mv) == len(expected), f"{suite.MODELS[model]} {test}/{valve.name}"
-        worst = np.max(np.abs(mv - expected))
-        assert worst < TOL, f"{suite.MODELS[model]} {test}/{valve.name}: {worst}"
+    assert_reference(me_runs[folder][1], model_exchange=True)
 
 
 @pytest.mark.parametrize("folder", sorted(PLATFORMS))

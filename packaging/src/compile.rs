@@ -15,6 +15,8 @@ use crate::platforms::{Linker, Platform, Slice};
 pub struct Toolchain {
     pub root: PathBuf,
     pub target_dir: PathBuf,
+    /// Cargo features of the library (only test builds have any: `panic-probe`).
+    pub features: Option<&'static str>,
 }
 
 impl Toolchain {
@@ -80,6 +82,10 @@ impl Toolchain {
             "--crate-type",
             "cdylib",
         ]);
+        if let Some(features) = self.features {
+            command.args(["--features", features]);
+        }
+        command.arg("--target-dir").arg(&self.target_dir);
         command.arg("--manifest-path").arg(&manifest);
         println!("packaging: building {} ({:?})", slice.triple, slice.linker);
         let status = command.status()?;

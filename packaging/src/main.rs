@@ -3,6 +3,9 @@
 //! separated by commas), writes `modelDescription.xml` from the variable table, and zips
 //! `target/fmu/StictionValve.fmu` with the libraries, `documentation/index.html` and the
 //! `model.png` icon. It also writes `target/fmu/platforms.json`, the table the tests read.
+//!
+//! `-- --panic-probe` instead builds, for every platform that runs here, a test library with
+//! the `panic-probe` feature into `target/panic-probe/<folder>/` (never into an FMU).
 
 mod compile;
 mod documentation;
@@ -38,15 +41,48 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
+/// The test libraries whose fmi2CancelStep panics, for the platforms that run here.
+fn panic_probes(root: &Path, target: &Path) -> Result<(), Box<dyn Error>> {
+    let probes = target.join("panic-probe");
+    fs::create_dir_all(&probes)?;
+    let toolchain = Toolchain {
+        root: root.to_path_buf(),
+        // Apart from the shipped builds, so that no probe can end up in an FMU.
+        target_dir: probes.clone(),
+        features: Some("panic-probe"),
+    };
+    for platform in platforms::PLATFORMS
+        .iter()
+        .filter(|p| !p.test_master_cc.is_empty())
+    {
+        let library = toolchain.library(platform)?;
+        let folder = probes.join(platform.folder);
+        fs::create_dir_all(&folder)?;
+        fs::write(
+            folder.join(format!("{MODEL_IDENTIFIER}.{}", platform.suffix)),
+            library,
+        )?;
+    }
+    println!(
+        "wrote the panic-probe test libraries to {}",
+        probes.display()
+    );
+    Ok(())
+}
+
 fn main() -> Result<(), Box<dyn Error>> {
     let root = workspace_root();
     let target = target_dir(&root);
     fs::create_dir_all(&target)?;
+    if std::env::args().any(|a| a == "--panic-probe") {
+        return panic_probes(&root, &target);
+    }
     let request = std::env::var("STICTION_PLATFORMS").ok();
     let selected = platforms::selected(request.as_deref())?;
     let toolchain = Toolchain {
         root: root.clone(),
         target_dir: target.clone(),
+        features: None,
     };
 
     let started = Instant::now();

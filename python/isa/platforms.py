@@ -67,10 +67,30 @@ def from_bits(text):
     return struct.unpack(">d", bytes.fromhex(text))[0]
 
 
+PROBES = ROOT / "target" / "panic-probe"
+
+
+def build_panic_probes():
+    """The packager's test libraries whose fmi2GetStatus panics (never part of an FMU)."""
+    subprocess.run(["cargo", "run", "--release", "-q", "-p", "packaging", "--", "--panic-probe"],
+                   cwd=ROOT, check=True)
+
+
+def probe_library(platform, model_identifier):
+    """A probe library copied beside the platform's test master (as its FMU library is)."""
+    source = PROBES / platform["folder"] / f"{model_identifier}.{platform['suffix']}"
+    path = WORK / platform["folder"] / f"probe.{platform['suffix']}"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(source.read_bytes())
+    return path
+
+
 def master_input(names, guid, vrs, step, traces, model_exchange=False):
-    """The master's stdin: names to resolve, the run's set-up, then (model, fs, fd, ops)."""
+    """The master's stdin: names to resolve, the run's set-up, then (model, fs, fd, ops).
+    `model_exchange` picks the master's mode: False (Co-Simulation), True, or "probe"."""
+    mode = {False: "cs", True: "me", "probe": "probe"}[model_exchange]
     lines = [f"{len(names)} {' '.join(names)}",
-             f"{'me' if model_exchange else 'cs'} "
+             f"{mode} "
              f"{guid} {vrs['OP']} {vrs['MV']} {vrs['fs']} {vrs['fd']} {vrs['model']} "
              f"{bits(step)} {len(traces)}"]
     for model, fs, fd, ops in traces:

@@ -162,7 +162,13 @@ pub fn guard(
     let status = if let Err(refusal) = component.slave.require(call) {
         component.fail(&refusal.0)
     } else {
-        match catch_unwind(AssertUnwindSafe(|| body(&mut *component))) {
+        match catch_unwind(AssertUnwindSafe(|| {
+            #[cfg(feature = "panic-probe")]
+            if call == Call::GetStatus {
+                panic!("panic probe: a test build's deliberate panic");
+            }
+            body(&mut *component)
+        })) {
             Ok(status) => status,
             Err(_) => {
                 component.slave.set_fatal();

@@ -7,8 +7,10 @@
  * Doubles travel as 16 hex digits of their bits, so nothing is lost or rounded on the way.
  *
  * usage: master LIBRARY < input
+ * Probe: with a test library whose fmi2GetStatus panics, prints the status of that call and of
+ * an fmi2GetReal after it ("probe 4 3": fmi2Fatal, then refused).
  * input:  <n names> name...
- *         <cs|me> <guid> <vr OP> <vr MV> <vr fs> <vr fd> <vr model> <step bits> <n traces>
+ *         <cs|me|probe> <guid> <vr OP> <vr MV> <vr fs> <vr fd> <vr model> <step bits> <n traces>
  *         per trace: <model> <fs bits> <fd bits> <n samples> <OP bits>...
  * output: "missing NAME" for each name that does not resolve, then per trace one line of
  *         MV bits (one per sample). Exit status 1 on any FMI error. */
@@ -145,6 +147,22 @@ int main(int argc, char **argv) {
             &vr_model) != 7)
     return 2;
   model_exchange = strcmp(mode, "me") == 0;
+  if (strcmp(mode, "probe") == 0) {
+    int (*get_status)(component_t, int, int *);
+    int status_value;
+    double value;
+    vr_t vr = vr_mv;
+    component_t c = instantiate("probe", 1, guid, "file:///", &callbacks, 0, 0);
+    *(void **)&get_status = symbol(lib, "fmi2GetStatus");
+    if (!c || !get_status) return 1;
+    CHECK(setup(c, 0, 0.0, 0.0, 0, 0.0));
+    CHECK(enter_init(c));
+    CHECK(exit_init(c));
+    printf("probe %d", get_status(c, 0 /* fmi2DoStepStatus */, &status_value));
+    printf(" %d\n", get_real(c, &vr, 1, &value));
+    free_instance(c);
+    return 0;
+  }
   step = read_double();
   if (scanf("%d", &n_traces) != 1) return 2;
   for (trace = 0; trace < n_traces; trace++) {

@@ -124,6 +124,31 @@ def test_model_exchange_gives_the_reference_mv(me_runs, folder):
     assert_reference(me_runs[folder][1], model_exchange=True)
 
 
+@pytest.fixture(scope="module")
+def probes():
+    platforms.build_panic_probes()
+
+
+@pytest.mark.parametrize("folder", RUNNABLE)
+def test_a_panic_inside_the_fmu_becomes_fmi2_fatal(fmu, probes, folder):
+    # Each platform's unwinder (zig's libunwind on glibc 2.17, MinGW's on Windows) must carry a
+    # Rust panic to the FMU's guard: fmi2Fatal, the instance refused afterwards, the host alive.
+    platform = packaged(folder)
+    md = read_model_description(str(fmu))
+    vrs = {v.name: v.valueReference for v in md.modelVariables}
+    master = platforms.build_master(platform)
+    library = platforms.probe_library(platform, TABLE["model_identifier"])
+    stdin = platforms.master_input([], md.guid, vrs, suite.STEP, [], model_exchange="probe")
+    _, lines = platforms.run_master(platform, master, library, stdin)
+    assert lines == [["probe", "4", "3"]], lines
+
+
+@pytest.mark.parametrize("folder", sorted(PLATFORMS))
+def test_no_panic_probe_is_shipped(library, folder):
+    packaged(folder)
+    assert b"panic probe" not in library(folder).read_bytes()
+
+
 @pytest.mark.parametrize("folder", sorted(PLATFORMS))
 def test_binary_exports_exactly_the_fmi_functions(library, folder):
     platform = packaged(folder)

@@ -1,0 +1,109 @@
+//! The valve's Model Exchange side: the master's time, the modes, and the event iteration that
+//! takes the samples at the time events n·Ts.
+
+use super::{Instants, Slave, StepEvent, ValveResult, error, refuse, time_tolerance};
+use crate::sampling::next_instant_after;
+use crate::state_machine::{Call, MachineState};
+
+/// What an event iteration reports: the valve has no continuous states and never asks to
+/// iterate or stop, so only the next time event is news.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventInfo {
+    pub next_event_time: f64,
+}
+
+impl Slave {
+    /// Model Exchange: the master sets the time the master's time; never back before the last event.
+    pub fn set_time(&mut self, time: f64) -> ValveResult<()> {
+        self.require(Call::SetTime)?;
+        if !time.is_finite() || time < self.sampled_until - time_tolerance(self.sampled_until) {
+            return refuse(|| {
+                format!(
+                    "time = {time} must be finite and not before the last event at {}",
+                    self.sampled_until
+                )
+            });
+        }
+        self.time = time;
+        Ok(())
+    }
+
+    pub fn enter_event_mode(&mut self) -> ValveResult<()> {
+        self.require(Call::EnterEventMode)?;
+        self.state = MachineState::EventMode;
+        Ok(())
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> ValveResult<()> {
+        self.require(Call::EnterContinuousTimeMode)?;
+        self.state = MachineState::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// Model Exchange: an integrator step is done; nothing happens between events.
+    pub fn completed_integrator_step(&mut self) -> ValveResult<()> {
+        self.require(Call::CompletedIntegratorStep)
+    }
+
+    /// The ME functions on continuous states and event indicators, of which the valve has
+    /// none: allowed in their states, and only with zero elements.
+    pub fn no_continuous_states(&self, call: Call, n: usize) -> ValveResult<()> {
+        self.require(call)?;
+        if n != 0 {
+            return refuse(|| {
+                format!(
+                    "{n} elements asked for, but StictionValve has no continuous states and no \
+                 event indicators"
+                )
+            });
+        }
+        Ok(())
+    }
+
+    /// The first sample instant after the current time (Model Exchange's next time event).
+    pub fn next_event_time(&self) -> f64 {
+        next_instant_after(self.time, self.ts)
+    }
+
+    /// Model Exchange's event iteration: takes the sample instants up to the current
+    /// time with the OP set now (normally exactly one, the time event the master stopped at)
+    /// and reports the next time event. A non-finite OP fails and changes nothing.
+    pub fn new_discrete_states(
+        &mut self,
+        mut on_event: impl FnMut(StepEvent),
+    ) -> ValveResult<EventInfo> {
+        self.require(Call::NewDiscreteStates)?;
+        let (from, to, ts, op) = (self.sampled_until, self.time, self.ts, self.op);
+        let Some(samples) = self.samples.samples(from, to, ts) else {
+            return refuse(|| {
+                format!(
+                    "t = {to} lies too many sample periods Ts = {ts} from 0 \
+                 for exact sample instants"
+                )
+            });
+        };
+        if !samples.is_empty() && !op.is_finite() {
+            return refuse(|| {
+                format!(
+                    "OP = {op} at t = {to} is not finite; the valve state is \
+                 unchanged"
+                )
+            });
+        }
+        let Some(running) = self.running.as_mut() else {
+            return error("the valve was not initialised");
+        };
+        let instants = Instants {
+            samples,
+            ts,
+            t: to,
+            op,
+            slope: 0.0,
+        };
+        instants.sample(running, &mut on_event);
+        self.sampled_until = to;
+        Ok(EventInfo {
+            next_event_time: self.next_event_time(),
+        })
+    }
+}

@@ -102,12 +102,21 @@ def run_master(platform, master, library, stdin):
     """Runs the master on the library; returns (names that did not resolve, MV bits per trace)."""
     # Wine gets the DLL by a relative name beside the master (a Windows path is not needed).
     argument = library.name if platform["test_runner"][:1] == ["wine"] else str(library)
-    result = subprocess.run([*platform["test_runner"], str(master), argument], input=stdin,
-                            capture_output=True, text=True, cwd=master.parent,
-                            env=runner_environment(), timeout=900)
+    def run():
+        return subprocess.run([*platform["test_runner"], str(master), argument], input=stdin,
+                              capture_output=True, text=True, cwd=master.parent,
+                              env=runner_environment(), timeout=900)
+
+    result = run()
+    if result.returncode != 0 and not result.stdout and not result.stderr and \
+            platform["test_runner"][:1] == ["wine"]:
+        # Seen once in a fresh clone: Wine exited 1 without a word from it or from the master
+        # (which reports every failure it can see); the same run then passed every time. Once
+        # more, so that an emulator hiccup is not taken for the FMU's failure.
+        result = run()
     if result.returncode != 0:
         raise RuntimeError(f"{platform['folder']} master failed ({result.returncode}): "
-                           f"{result.stderr[-2000:]}")
+                           f"stdout {result.stdout[-1000:]!r} stderr {result.stderr[-2000:]!r}")
     lines = result.stdout.splitlines()
     missing = [line.split()[1] for line in lines if line.startswith("missing ")]
     traces = [line.split() for line in lines if not line.startswith("missing ")]

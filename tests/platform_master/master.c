@@ -118,7 +118,10 @@ int main(int argc, char **argv) {
     fprintf(stderr, "master: cannot load %s\n", argv[1]);
     return 1;
   }
-  if (scanf("%d", &n_names) != 1) return 2;
+  if (scanf("%d", &n_names) != 1) {
+    fprintf(stderr, "master: no name count on the first line\n");
+    return 2;
+  }
   for (i = 0; i < n_names; i++) {
     if (scanf("%127s", name) != 1) return 2;
     if (!symbol(lib, name)) printf("missing %s\n", name);
@@ -154,7 +157,10 @@ int main(int argc, char **argv) {
     vr_t vr = vr_mv;
     component_t c = instantiate("probe", 1, guid, "file:///", &callbacks, 0, 0);
     *(void **)&get_status = symbol(lib, "fmi2GetStatus");
-    if (!c || !get_status) return 1;
+    if (!c || !get_status) {
+      fprintf(stderr, "master: probe: %s\n", c ? "no fmi2GetStatus" : "fmi2Instantiate failed");
+      return 1;
+    }
     CHECK(setup(c, 0, 0.0, 0.0, 0, 0.0));
     CHECK(enter_init(c));
     CHECK(exit_init(c));

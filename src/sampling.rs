@@ -11,14 +11,10 @@ fn tolerance(t: f64, ts: f64) -> f64 {
 }
 
 /// The largest n with n·Ts <= t (within the tolerance); `None` when it would be more than
-/// [`MAX_SAMPLE_INDEX`] (or t is not finite): instants that far out are not exact floats.
-fn last_at_or_before(t: f64, ts: f64) -> Option<i64> {
-    last_at_or_before_with(t, ts, 1.0 / ts)
-}
-
-/// [`last_at_or_before`] with 1/Ts given: the estimate multiplies (the correction below makes
-/// the result exact either way), which spares a step its divisions.
-fn last_at_or_before_with(t: f64, ts: f64, inverse_ts: f64) -> Option<i64> {
+/// [`MAX_SAMPLE_INDEX`] (or t is not finite): instants that far out are not exact floats. The
+/// estimate multiplies by 1/Ts (the correction below makes the result exact either way), which
+/// spares a step its divisions.
+fn last_at_or_before(t: f64, ts: f64, inverse_ts: f64) -> Option<i64> {
     let limit = t + tolerance(t, ts);
     let quotient = limit * inverse_ts;
     // One compare refuses NaN, infinities and indices beyond exact floats.
@@ -45,9 +41,7 @@ pub const MAX_SAMPLE_INDEX: f64 = 4_503_599_627_370_496.0;
 /// The sample indices n with t < n·Ts <= t + h; `None` when t or t + h lies more than
 /// [`MAX_SAMPLE_INDEX`] sample periods from 0.
 pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
-    let first = last_at_or_before(t, ts)? + 1;
-    let last = last_at_or_before(t + h, ts)?;
-    Some(first..(last + 1).max(first))
+    SampleCache::default().samples(t, t + h, ts)
 }
 
 /// What the last step or event left for the next one: the first sample index after the time
@@ -57,6 +51,7 @@ pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
 pub struct SampleCache {
     key: Option<(u64, u64)>,
     next: i64,
+    ts: f64,
     inverse_ts: f64,
 }
 
@@ -67,26 +62,27 @@ impl PartialEq for SampleCache {
 }
 
 impl SampleCache {
-    /// The same as [`samples_in`]`(from, to - from, ts)`, the instants in (from, to]; it
-    /// remembers where it ended, so the next call from there divides nothing.
+    /// The sample indices n with from < n·Ts <= to; it remembers where it ended, so the next
+    /// call from there divides nothing.
     pub fn samples(&mut self, from: f64, to: f64, ts: f64) -> Option<Range<i64>> {
         let key = (from.to_bits(), ts.to_bits());
         if self.key != Some(key) {
+            self.ts = ts;
             self.inverse_ts = 1.0 / ts;
-            self.next = last_at_or_before_with(from, ts, self.inverse_ts)? + 1;
+            self.next = last_at_or_before(from, ts, self.inverse_ts)? + 1;
         }
-        let last = last_at_or_before_with(to, ts, self.inverse_ts)?;
+        let last = last_at_or_before(to, ts, self.inverse_ts)?;
         let range = self.next..(last + 1).max(self.next);
         self.key = Some((to.to_bits(), key.1));
         self.next = range.end;
         Some(range)
     }
-}
 
-/// The first instant n·Ts after t (beyond the tolerance): Model Exchange's next time event.
-pub fn next_instant_after(t: f64, ts: f64) -> f64 {
-    // Beyond exact instants (refused by every step and event) there is no next one to name.
-    last_at_or_before(t, ts).map_or(f64::INFINITY, |n| (n + 1) as f64 * ts)
+    /// The first instant after the time the last [`Self::samples`] ended at (Model Exchange's
+    /// next time event).
+    pub fn next_instant(&self) -> f64 {
+        self.next as f64 * self.ts
+    }
 }
 
 #[cfg(test)]
@@ -113,14 +109,16 @@ mod tests {
 
     #[test]
     fn the_next_event_is_the_next_instant() {
-        assert_eq!(next_instant_after(0.0, 0.01), 0.01);
-        assert_eq!(next_instant_after(0.01, 0.01), 0.02);
+        let next_after = |t: f64| {
+            let mut cache = SampleCache::default();
+            cache.samples(0.0, t, 0.01).expect("exact instants");
+            cache.next_instant()
+        };
+        assert_eq!(next_after(0.0), 0.01);
+        assert_eq!(next_after(0.01), 0.02);
         // A time a rounding error short of an instant counts as on it.
-        assert_eq!(
-            next_instant_after(0.1 + 0.2 - 0.3 + 0.03 - 1e-15, 0.01),
-            0.04
-        );
-        assert_eq!(next_instant_after(0.005, 0.01), 0.01);
+        assert_eq!(next_after(0.1 + 0.2 - 0.3 + 0.03 - 1e-15), 0.04);
+        assert_eq!(next_after(0.005), 0.01);
     }
 
     #[test]

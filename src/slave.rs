@@ -7,13 +7,13 @@ use std::fmt;
 
 use crate::model::{Friction, ModelKind, Output, Valve};
 use crate::sampling::SampleCache;
-
-mod model_exchange;
 use crate::state_machine::{Call, Interface, MachineState};
 use crate::variables::{
     self, Causality, DEFAULT_FD, DEFAULT_FS, DEFAULT_MODEL, DEFAULT_OP, DEFAULT_TS, VarType,
     Variability, Variable, vr,
 };
+
+mod model_exchange;
 pub use model_exchange::EventInfo;
 
 /// A refused call: the message says which variable and why (the FMI layer adds the function's
@@ -44,18 +44,12 @@ fn finite(x: f64) -> bool {
     x.abs() < f64::INFINITY
 }
 
-#[cold]
-#[inline(never)]
-fn error<T>(message: &'static str) -> ValveResult<T> {
-    Err(Refusal(Box::new(message.to_string())))
-}
-
 /// A refusal whose message is built here, out of line: the callers are the hot entry points,
 /// and formatting inline would give each of them a large stack frame even when nothing fails.
 #[cold]
 #[inline(never)]
 fn refuse<T>(message: impl FnOnce() -> String) -> ValveResult<T> {
-    Err(Refusal(Box::new(message())))
+    Err(Refusal::from(message()))
 }
 
 /// A parameter's value against the table: finite, and within its min and max where it has
@@ -376,7 +370,7 @@ impl Slave {
     /// Finds a variable and checks that it may be set now.
     fn settable(&self, vr: u32, var_type: VarType) -> ValveResult<&'static Variable> {
         let Some(var) = variables::find(vr, var_type) else {
-            return refuse(|| format!("unknown value reference {vr} for type {var_type:?}"));
+            return Err(unknown_reference(vr, var_type));
         };
         match (var.causality, var.variability) {
             (Causality::Output, _) => {
@@ -453,8 +447,7 @@ impl Slave {
         orders: &[i32],
         values: &[f64],
     ) -> ValveResult<()> {
-        let call = Call::SetRealInputDerivatives;
-        self.require(call)?;
+        self.require(Call::SetRealInputDerivatives)?;
         Self::lengths_match(vrs.len(), values.len())?;
         Self::lengths_match(vrs.len(), orders.len())?;
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
@@ -495,15 +488,11 @@ impl Slave {
     }
 
     pub fn set_booleans(&mut self, vrs: &[u32], values: &[bool]) -> ValveResult<()> {
-        let call = Call::SetBoolean;
-        self.require(call)?;
+        self.require(Call::SetBoolean)?;
         Self::lengths_match(vrs.len(), values.len())?;
         // No Boolean is settable: this names the variable or reports the unknown reference.
         match vrs.first() {
-            Some(&vr) => {
-                let var = self.settable(vr, VarType::Boolean)?;
-                refuse(|| format!("{} cannot be set", var.name))
-            }
+            Some(&vr) => unsettable(self.settable(vr, VarType::Boolean)?),
             None => Ok(()),
         }
     }
@@ -666,7 +655,7 @@ impl Slave {
             }
         }
         let Some(running) = self.running.as_mut() else {
-            return error("the valve was not initialised");
+            return refuse(|| "the valve was not initialised".into());
         };
         let instants = Instants {
             samples,

@@ -1,8 +1,7 @@
 //! The valve's Model Exchange side: the master's time, the modes, and the event iteration that
 //! takes the samples at the time events n·Ts.
 
-use super::{Instants, Slave, StepEvent, ValveResult, error, refuse, time_tolerance};
-use crate::sampling::next_instant_after;
+use super::{Instants, Slave, StepEvent, ValveResult, refuse, time_tolerance};
 use crate::state_machine::{Call, MachineState};
 
 /// What an event iteration reports: the valve has no continuous states and never asks to
@@ -13,7 +12,7 @@ pub struct EventInfo {
 }
 
 impl Slave {
-    /// Model Exchange: the master sets the time the master's time; never back before the last event.
+    /// The master's time; never back before the last event.
     pub fn set_time(&mut self, time: f64) -> ValveResult<()> {
         self.require(Call::SetTime)?;
         if !time.is_finite() || time < self.sampled_until - time_tolerance(self.sampled_until) {
@@ -60,11 +59,6 @@ impl Slave {
         Ok(())
     }
 
-    /// The first sample instant after the current time (Model Exchange's next time event).
-    pub fn next_event_time(&self) -> f64 {
-        next_instant_after(self.time, self.ts)
-    }
-
     /// Model Exchange's event iteration: takes the sample instants up to the current
     /// time with the OP set now (normally exactly one, the time event the master stopped at)
     /// and reports the next time event. A non-finite OP fails and changes nothing.
@@ -91,7 +85,7 @@ impl Slave {
             });
         }
         let Some(running) = self.running.as_mut() else {
-            return error("the valve was not initialised");
+            return refuse(|| "the valve was not initialised".into());
         };
         let instants = Instants {
             samples,
@@ -103,7 +97,7 @@ impl Slave {
         instants.sample(running, &mut on_event);
         self.sampled_until = to;
         Ok(EventInfo {
-            next_event_time: self.next_event_time(),
+            next_event_time: self.samples.next_instant(),
         })
     }
 }

@@ -101,9 +101,14 @@ impl Component {
         state
     }
 
+    /// Where `pointer` stands among this instance's live states (compared, never read).
+    fn live_index(&self, pointer: *const std::ffi::c_void) -> Option<usize> {
+        self.states.iter().position(|&s| std::ptr::eq(s, pointer))
+    }
+
     /// Whether `pointer` is one of this instance's live states (compared, never read).
     pub fn owns_state(&self, pointer: *const std::ffi::c_void) -> bool {
-        self.states.iter().any(|&s| std::ptr::eq(s, pointer))
+        self.live_index(pointer).is_some()
     }
 
     /// The state behind `s` if it is one of this instance's live states.
@@ -125,7 +130,7 @@ impl Component {
 
     /// Frees one of this instance's live states; false if `s` is not one.
     pub fn free_state(&mut self, s: fmi2FMUstate) -> bool {
-        let Some(index) = self.states.iter().position(|&live| live == s) else {
+        let Some(index) = self.live_index(s) else {
             return false;
         };
         self.states.swap_remove(index);

@@ -128,8 +128,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    let call = Call::SetDebugLogging;
-    guard(c, call, |component| {
+    guard(c, Call::SetDebugLogging, |component| {
         // SAFETY: an array of n_categories strings, or NULL.
         let Some(raw) = (unsafe { slice(categories, n_categories) }) else {
             return null_argument(component, "categories");
@@ -353,39 +352,47 @@ pub unsafe extern "C" fn fmi2SetString(
     })
 }
 
-/// Refuses a state itself where the address of the master's state variable is expected
-/// (fmusim 0.0.39 calls `fmi2FreeFMUstate(c, state)`): the pointer is compared, never read.
-fn refuse_state_by_value(component: &mut Component, slot: *mut fmi2FMUstate) -> Option<fmi2Status> {
-    component
-        .owns_state(slot as *const std::ffi::c_void)
-        .then(|| {
-            component.fail(
-                "FMUstate is an FMU state itself, not the address of the variable that holds \
-                 it: pass &state",
-            )
-        })
+/// The master's `fmi2FMUstate` variable behind `state`, for the functions that take its address.
+/// A state itself in its place (fmusim 0.0.39 calls `fmi2FreeFMUstate(c, state)`) is refused by
+/// comparing the pointer, never reading it; so is NULL.
+fn state_slot<'a>(
+    component: &mut Component,
+    state: *mut fmi2FMUstate,
+) -> Result<&'a mut fmi2FMUstate, fmi2Status> {
+    if component.owns_state(state as *const std::ffi::c_void) {
+        return Err(component.fail(
+            "FMUstate is an FMU state itself, not the address of the variable that holds it: \
+             pass &state",
+        ));
+    }
+    // SAFETY: not one of this instance's states, so the master's pointer to its variable.
+    match unsafe { state.as_mut() } {
+        Some(slot) => Ok(slot),
+        None => Err(null_argument(component, "FMUstate")),
+    }
+}
+
+/// Stores `slave` into the master's variable: a new state for NULL, else the live state there.
+fn store_state(component: &mut Component, slot: &mut fmi2FMUstate, slave: Slave) -> fmi2Status {
+    if slot.is_null() {
+        *slot = component.new_state(slave);
+    } else if !component.overwrite_state(*slot, slave) {
+        return component.fail("*FMUstate is neither NULL nor a live state of this instance");
+    }
+    fmi2Status_fmi2OK
 }
 
 /// # Safety
 /// `state` points to the master's `fmi2FMUstate` variable (NULL or a state of this instance).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    let call = Call::GetFmuState;
-    guard(c, call, |component| {
-        if let Some(refused) = refuse_state_by_value(component, state) {
-            return refused;
-        }
-        // SAFETY: the master passes a pointer to its fmi2FMUstate variable, or NULL.
-        let Some(slot) = (unsafe { state.as_mut() }) else {
-            return null_argument(component, "FMUstate");
+    guard(c, Call::GetFmuState, |component| {
+        let slot = match state_slot(component, state) {
+            Ok(slot) => slot,
+            Err(refused) => return refused,
         };
         let snapshot = component.slave.snapshot();
-        if slot.is_null() {
-            *slot = component.new_state(snapshot);
-        } else if !component.overwrite_state(*slot, snapshot) {
-            return component.fail("*FMUstate is neither NULL nor a live state of this instance");
-        }
-        fmi2Status_fmi2OK
+        store_state(component, slot, snapshot)
     })
 }
 
@@ -393,8 +400,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
 /// `state` is NULL or a state of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    let call = Call::SetFmuState;
-    guard(c, call, |component| {
+    guard(c, Call::SetFmuState, |component| {
         match component.state(state).map(|saved| saved.slave.clone()) {
             Some(saved) => {
                 let result = component.slave.restore(&saved);
@@ -412,14 +418,10 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    let call = Call::FreeFmuState;
-    guard(c, call, |component| {
-        if let Some(refused) = refuse_state_by_value(component, state) {
-            return refused;
-        }
-        // SAFETY: the master passes a pointer to its fmi2FMUstate variable, or NULL.
-        let Some(slot) = (unsafe { state.as_mut() }) else {
-            return null_argument(component, "FMUstate");
+    guard(c, Call::FreeFmuState, |component| {
+        let slot = match state_slot(component, state) {
+            Ok(slot) => slot,
+            Err(refused) => return refused,
         };
         if slot.is_null() {
             return fmi2Status_fmi2OK;
@@ -440,17 +442,14 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    let call = Call::SerializedFmuStateSize;
-    guard(c, call, |component| {
+    guard(c, Call::SerializedFmuStateSize, |component| {
         let length = component
             .state(state)
             .map(|saved| saved_state::to_bytes(&saved.slave).len());
         // SAFETY: NULL or writable.
         let (Some(length), Some(size)) = (length, unsafe { size.as_mut() }) else {
-            return component.fail(
-                "FMUstate is not a live state of this instance, or \
-                 size is NULL",
-            );
+            return component
+                .fail("FMUstate is not a live state of this instance, or size is NULL");
         };
         *size = length;
         fmi2Status_fmi2OK
@@ -466,8 +465,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    let call = Call::SerializeFmuState;
-    guard(c, call, |component| {
+    guard(c, Call::SerializeFmuState, |component| {
         let Some(serialized) = component
             .state(state)
             .map(|saved| saved_state::to_bytes(&saved.slave))
@@ -498,30 +496,19 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    let call = Call::DeSerializeFmuState;
-    guard(c, call, |component| {
-        if let Some(refused) = refuse_state_by_value(component, state) {
-            return refused;
-        }
-        // SAFETY: the master passes `size` readable bytes and a pointer to its state variable.
-        let (Some(input), Some(slot)) = (unsafe { slice(bytes as *const u8, size) }, unsafe {
-            state.as_mut()
-        }) else {
-            return null_argument(component, "serializedState or FMUstate");
+    guard(c, Call::DeSerializeFmuState, |component| {
+        let slot = match state_slot(component, state) {
+            Ok(slot) => slot,
+            Err(refused) => return refused,
         };
-        let slave = match saved_state::from_bytes(input) {
-            Ok(slave) => slave,
-            Err(e) => return component.fail(&e),
+        // SAFETY: the master passes `size` readable bytes.
+        let Some(input) = (unsafe { slice(bytes as *const u8, size) }) else {
+            return null_argument(component, "serializedState");
         };
-        if slot.is_null() {
-            *slot = component.new_state(slave);
-        } else if !component.overwrite_state(*slot, slave) {
-            return component.fail(
-                "*FMUstate is neither NULL nor a live state of this \
-                 instance",
-            );
+        match saved_state::from_bytes(input) {
+            Ok(slave) => store_state(component, slot, slave),
+            Err(e) => component.fail(&e),
         }
-        fmi2Status_fmi2OK
     })
 }
 
@@ -541,8 +528,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const fmi2Real,
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    let call = Call::GetDirectionalDerivative;
-    guard(c, call, |component| {
+    guard(c, Call::GetDirectionalDerivative, |component| {
         unsupported(
             component,
             "providesDirectionalDerivative is false (MV has no feedthrough)",
@@ -560,8 +546,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     order: *const fmi2Integer,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    let call = Call::SetRealInputDerivatives;
-    guard(c, call, |component| {
+    guard(c, Call::SetRealInputDerivatives, |component| {
         // SAFETY: the master passes arrays of nvr elements.
         let (Some(vrs), Some(orders), Some(values)) = (
             unsafe { slice(vr, nvr) },
@@ -585,8 +570,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    let call = Call::GetRealOutputDerivatives;
-    guard(c, call, |component| {
+    guard(c, Call::GetRealOutputDerivatives, |component| {
         unsupported(component, "maxOutputDerivativeOrder is 0")
     })
 }
@@ -648,8 +632,7 @@ fn describe(event: StepEvent) -> String {
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    let call = Call::CancelStep;
-    guard(c, call, |component| {
+    guard(c, Call::CancelStep, |component| {
         component.fail("there is no step to cancel; fmi2DoStep never returns fmi2Pending")
     })
 }

@@ -141,6 +141,8 @@ impl Instants {
             slope,
         } = self;
         let end = samples.end;
+        // Each sample's result is the next one's starting point: asked of the model once.
+        let mut before = running.valve.output();
         for n in samples {
             let (time, u) = if ts > 0.0 {
                 let instant = n as f64 * ts;
@@ -151,7 +153,6 @@ impl Instants {
             // Only worth knowing when samples are left in this step to skip.
             let held = ts > 0.0 && slope == 0.0 && n + 1 < end;
             let previous = held.then(|| running.valve.clone());
-            let before = running.valve.output();
             let after = running.valve.sample(&running.friction, u);
             if before.stuck != after.stuck {
                 on_event(StepEvent::Changed {
@@ -168,6 +169,7 @@ impl Instants {
                 });
                 break;
             }
+            before = after;
         }
     }
 }

@@ -44,18 +44,21 @@ impl Toolchain {
 
     fn build_slice(&self, slice: &Slice) -> Result<(), Box<dyn Error>> {
         let manifest = self.root.join("Cargo.toml");
-        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
         let mut command = match slice.linker {
-            Linker::Zig => self.command("cargo-zigbuild"),
-            Linker::MinGw => self.command(cargo),
-        };
-        command.arg("rustc");
-        match slice.linker {
             Linker::Zig => {
-                command.args(["--target", slice.zig_target]);
+                let mut command = self.command("cargo-zigbuild");
+                // zigbuild's `<triple>.<glibc>` target links against that glibc's symbols.
+                let target = match slice.glibc_floor {
+                    Some(glibc) => format!("{}.{glibc}", slice.triple),
+                    None => slice.triple.to_string(),
+                };
+                command.args(["rustc", "--target", &target]);
+                command
             }
             Linker::MinGw => {
-                command.args(["--target", slice.triple]);
+                let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+                let mut command = self.command(cargo);
+                command.args(["rustc", "--target", slice.triple]);
                 let key = slice.triple.replace('-', "_");
                 command.env(
                     format!("CARGO_TARGET_{}_LINKER", key.to_uppercase()),
@@ -67,8 +70,9 @@ impl Toolchain {
                     format!("BINDGEN_EXTRA_CLANG_ARGS_{key}"),
                     format!("-resource-dir={}", clang_resource_dir()?),
                 );
+                command
             }
-        }
+        };
         if let Some(version) = slice.macos_deployment_target {
             command.env("MACOSX_DEPLOYMENT_TARGET", version);
         }

@@ -19,8 +19,8 @@ pub enum Linker {
 #[derive(Debug, Serialize)]
 pub struct Slice {
     pub triple: &'static str,
-    /// What `cargo zigbuild --target` is given: the triple, with a glibc floor for Linux.
-    pub zig_target: &'static str,
+    /// The oldest glibc the library may need (Linux): cargo zigbuild links against it.
+    pub glibc_floor: Option<&'static str>,
     pub linker: Linker,
     /// `MACOSX_DEPLOYMENT_TARGET` for Apple targets.
     pub macos_deployment_target: Option<&'static str>,
@@ -56,7 +56,7 @@ pub const PLATFORMS: &[Platform] = &[
         cargo_output: "libstiction_valve.so",
         slices: &[Slice {
             triple: "x86_64-unknown-linux-gnu",
-            zig_target: "x86_64-unknown-linux-gnu.2.17",
+            glibc_floor: Some("2.17"),
             linker: Linker::Zig,
             macos_deployment_target: None,
         }],
@@ -72,7 +72,7 @@ pub const PLATFORMS: &[Platform] = &[
         cargo_output: "stiction_valve.dll",
         slices: &[Slice {
             triple: "x86_64-pc-windows-gnu",
-            zig_target: "x86_64-pc-windows-gnu",
+            glibc_floor: None,
             linker: Linker::MinGw,
             macos_deployment_target: None,
         }],
@@ -89,13 +89,13 @@ pub const PLATFORMS: &[Platform] = &[
         slices: &[
             Slice {
                 triple: "x86_64-apple-darwin",
-                zig_target: "x86_64-apple-darwin",
+                glibc_floor: None,
                 linker: Linker::Zig,
                 macos_deployment_target: Some("10.12"),
             },
             Slice {
                 triple: "aarch64-apple-darwin",
-                zig_target: "aarch64-apple-darwin",
+                glibc_floor: None,
                 linker: Linker::Zig,
                 macos_deployment_target: Some("11.0"),
             },
@@ -112,7 +112,7 @@ pub const PLATFORMS: &[Platform] = &[
         cargo_output: "libstiction_valve.so",
         slices: &[Slice {
             triple: "aarch64-unknown-linux-gnu",
-            zig_target: "aarch64-unknown-linux-gnu.2.17",
+            glibc_floor: Some("2.17"),
             linker: Linker::Zig,
             macos_deployment_target: None,
         }],

@@ -85,10 +85,9 @@ def probe_library(platform, model_identifier):
     return path
 
 
-def master_input(names, guid, vrs, step, traces, model_exchange=False):
+def master_input(names, guid, vrs, step, traces, mode="cs"):
     """The master's stdin: names to resolve, the run's set-up, then (model, fs, fd, ops).
-    `model_exchange` picks the master's mode: False (Co-Simulation), True, or "probe"."""
-    mode = {False: "cs", True: "me", "probe": "probe"}[model_exchange]
+    `mode` is the master's: "cs" (Co-Simulation), "me" (Model Exchange) or "probe"."""
     lines = [f"{len(names)} {' '.join(names)}",
              f"{mode} "
              f"{guid} {vrs['OP']} {vrs['MV']} {vrs['fs']} {vrs['fd']} {vrs['model']} "

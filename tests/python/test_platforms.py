@@ -7,7 +7,6 @@ functions; the Linux ones need no glibc newer than their floor; the Windows DLL 
 runtime; the macOS file holds both slices with their minimum versions and a valid arm64
 ad-hoc signature."""
 
-import re
 import shutil
 import subprocess
 import zipfile
@@ -44,12 +43,12 @@ def library(fmu):
     return extract
 
 
-def run_all(fmu, library, model_exchange):
+def run_all(fmu, library, mode):
     md = read_model_description(str(fmu))
     vrs = {v.name: v.valueReference for v in md.modelVariables}
     traces = [(model, valve.fs, valve.fd, signal(test)[1]) for model, test, valve in TRACES]
     stdin = platforms.master_input(TABLE["exports"], md.guid, vrs, suite.STEP, traces,
-                                   model_exchange)
+                                   mode)
     runs = {}
     for folder in RUNNABLE:
         if folder not in TABLE["packaged"]:
@@ -63,13 +62,13 @@ def run_all(fmu, library, model_exchange):
 @pytest.fixture(scope="module")
 def master_runs(fmu, library):
     """MV bits of the 80 traces on each runnable platform, Co-Simulation, computed once."""
-    return run_all(fmu, library, model_exchange=False)
+    return run_all(fmu, library, "cs")
 
 
 @pytest.fixture(scope="module")
 def me_runs(fmu, library):
     """The same through Model Exchange's event loop (the default Ts = h = 0.01 s)."""
-    return run_all(fmu, library, model_exchange=True)
+    return run_all(fmu, library, "me")
 
 
 def test_archive_holds_one_library_per_packaged_platform(fmu):
@@ -138,7 +137,7 @@ def test_a_panic_inside_the_fmu_becomes_fmi2_fatal(fmu, probes, folder):
     vrs = {v.name: v.valueReference for v in md.modelVariables}
     master = platforms.build_master(platform)
     library = platforms.probe_library(platform, TABLE["model_identifier"])
-    stdin = platforms.master_input([], md.guid, vrs, suite.STEP, [], model_exchange="probe")
+    stdin = platforms.master_input([], md.guid, vrs, suite.STEP, [], mode="probe")
     _, lines = platforms.run_master(platform, master, library, stdin)
     assert lines == [["probe", "4", "3"]], lines
 
@@ -165,11 +164,14 @@ def test_binary_exports_exactly_the_fmi_functions(library, folder):
                 assert binaries.macho_exports(path, arch) == expected, arch
 
 
-@pytest.mark.parametrize("folder", sorted(f for f, p in PLATFORMS.items()
-                                          if p["minimum_os"].startswith("glibc")))
-def test_linux_binary_needs_no_glibc_newer_than_its_floor(library, folder):
-    platform = packaged(folder)
-    floor = tuple(map(int, re.search(r"glibc (\d+)\.(\d+)", platform["minimum_os"]).groups()))
+GLIBC = sorted((f, s["glibc_floor"]) for f, p in PLATFORMS.items() for s in p["slices"]
+               if s["glibc_floor"])
+
+
+@pytest.mark.parametrize("folder,glibc", GLIBC)
+def test_linux_binary_needs_no_glibc_newer_than_its_floor(library, folder, glibc):
+    packaged(folder)
+    floor = tuple(map(int, glibc.split(".")))
     versions = binaries.elf_glibc_versions(library(folder))
     assert versions, "no versioned glibc symbol found: the check would be vacuous"
     assert max(versions) <= floor, versions

@@ -54,12 +54,9 @@ struct ModelDescription {
     model_structure: ModelStructure,
 }
 
-#[derive(Serialize)]
-struct ModelExchange {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'static str,
-    #[serde(rename = "@completedIntegratorStepNotNeeded")]
-    completed_integrator_step_not_needed: bool,
+/// The capability flags both interfaces declare, with the same values (one binary serves both).
+#[derive(Serialize, Clone, Copy)]
+struct Capabilities {
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     can_be_instantiated_only_once_per_process: bool,
     #[serde(rename = "@canNotUseMemoryManagementFunctions")]
@@ -70,6 +67,24 @@ struct ModelExchange {
     can_serialize_fmu_state: bool,
     #[serde(rename = "@providesDirectionalDerivative")]
     provides_directional_derivative: bool,
+}
+
+const CAPABILITIES: Capabilities = Capabilities {
+    can_be_instantiated_only_once_per_process: false,
+    can_not_use_memory_management_functions: true,
+    can_get_and_set_fmu_state: true,
+    can_serialize_fmu_state: true,
+    provides_directional_derivative: false,
+};
+
+#[derive(Serialize)]
+struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_integrator_step_not_needed: bool,
+    #[serde(flatten)]
+    common: Capabilities,
 }
 
 #[derive(Serialize)]
@@ -84,16 +99,8 @@ struct CoSimulation {
     max_output_derivative_order: u32,
     #[serde(rename = "@canRunAsynchronuously")]
     can_run_asynchronuously: bool,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    can_be_instantiated_only_once_per_process: bool,
-    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
-    can_not_use_memory_management_functions: bool,
-    #[serde(rename = "@canGetAndSetFMUstate")]
-    can_get_and_set_fmu_state: bool,
-    #[serde(rename = "@canSerializeFMUstate")]
-    can_serialize_fmu_state: bool,
-    #[serde(rename = "@providesDirectionalDerivative")]
-    provides_directional_derivative: bool,
+    #[serde(flatten)]
+    common: Capabilities,
 }
 
 #[derive(Serialize)]
@@ -287,11 +294,7 @@ pub fn model_description_xml(generated_at: &str) -> Result<String, quick_xml::Se
             model_identifier: MODEL_IDENTIFIER,
             // Nothing happens between the time events.
             completed_integrator_step_not_needed: true,
-            can_be_instantiated_only_once_per_process: false,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
+            common: CAPABILITIES,
         },
         co_simulation: CoSimulation {
             model_identifier: MODEL_IDENTIFIER,
@@ -300,11 +303,7 @@ pub fn model_description_xml(generated_at: &str) -> Result<String, quick_xml::Se
             can_interpolate_inputs: true,
             max_output_derivative_order: 0,
             can_run_asynchronuously: false,
-            can_be_instantiated_only_once_per_process: false,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
+            common: CAPABILITIES,
         },
         unit_definitions: UnitDefinitions {
             units: variables::units()

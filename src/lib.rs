@@ -9,6 +9,7 @@
 //! - `fmi`: the thin C boundary, the only place with `unsafe`.
 
 pub mod batch;
+pub mod closed_loop;
 pub mod description;
 pub mod description3;
 pub mod exported_functions;

@@ -1,4 +1,7 @@
-"""`stictionvalve fit FILE --op OP (--mv MV | --pv PV [--ts TS]) [--model M] [--plot PNG]`:
+"""StictionValve's command: `fit` estimates a valve's friction from a record, `sweep` writes a
+labelled dataset of sticky closed loops.
+
+`stictionvalve fit FILE --op OP (--mv MV | --pv PV [--ts TS]) [--model M] [--plot PNG]`:
 fs and fd from an OP-MV record, or S, J and the process from a closed-loop OP-PV record, in a
 CSV or Parquet file (pandas reads either), printed with the loss, and the loss over S and J
 drawn as a contour map. With `--mv` and `--model all` every model is fitted and the ones the
@@ -83,12 +86,25 @@ def fit_command(args):
     print(f"loss map: {plot}")
 
 
+def sweep_command(args):
+    from .dataset import Settings, run
+
+    settings = Settings(loops=args.loops, seed=args.seed, samples=args.samples,
+                        partition_size=args.partition_size, engine=args.engine,
+                        fmu=str(Path(args.fmu).resolve()) if args.engine == "fmu" else "")
+    outcome = run(settings, args.out, scheduler=args.scheduler, workers=args.workers,
+                  progress=not args.quiet)
+    print(f"{args.out}: {outcome.loops} loops in {outcome.partitions} partitions "
+          f"({outcome.skipped} already written), {outcome.failed} failed, "
+          f"{outcome.seconds:.1f} s")
+
+
 def main(argv=None):
     from . import MODELS
 
     parser = argparse.ArgumentParser(prog="stictionvalve", description=__doc__.split("\n\n")[0])
     commands = parser.add_subparsers(dest="command", required=True)
-    fit = commands.add_parser("fit", help="fs and fd from an OP-MV record")
+    fit = commands.add_parser("fit", help="fs and fd from an OP-MV record (or S, J from OP-PV)")
     fit.add_argument("file", help="CSV or Parquet file")
     fit.add_argument("--op", required=True, help="the OP column (% of travel)")
     record = fit.add_mutually_exclusive_group(required=True)
@@ -97,11 +113,30 @@ def main(argv=None):
     fit.add_argument("--ts", type=float, default=1.0, help="the sample period with --pv, s")
     fit.add_argument("--model", default="revised", choices=[*MODELS, "all"])
     fit.add_argument("--plot", help="the contour map's PNG (default: FILE.loss.png)")
+    sweep = commands.add_parser(
+        "sweep", help="a labelled dataset of sticky closed loops (Parquet, on Dask)",
+        description="N closed loops drawn from the documented distribution "
+                    "(stictionvalve.dataset.distribution), simulated and labelled, written as "
+                    "partitioned Parquet: DIR/traces, DIR/labels. The same seed gives the same "
+                    "bytes; a second run into DIR resumes the first.")
+    sweep.add_argument("--loops", type=int, required=True, help="how many loops")
+    sweep.add_argument("--seed", type=int, required=True, help="the sweep's seed")
+    sweep.add_argument("--out", required=True, help="the output directory")
+    sweep.add_argument("--samples", type=int, default=8000, help="samples a loop (Ts = 1 s)")
+    sweep.add_argument("--partition-size", type=int, default=100, help="loops a partition")
+    sweep.add_argument("--engine", choices=["native", "fmu"], default="native",
+                       help="the Rust core (default) or the FMU through fmpy")
+    sweep.add_argument("--fmu", default="target/fmu/StictionValve.fmu",
+                       help="the FMU for --engine fmu")
+    sweep.add_argument("--scheduler", help="an existing Dask scheduler (default: a LocalCluster)")
+    sweep.add_argument("--workers", type=int, default=2, help="the LocalCluster's workers")
+    sweep.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    command = fit_command if args.command == "fit" else sweep_command
     try:
-        fit_command(args)
+        command(args)
     except (ValueError, FileNotFoundError) as e:
-        print(f"stictionvalve fit: {e}", file=sys.stderr)
+        print(f"stictionvalve {args.command}: {e}", file=sys.stderr)
         return 2
     return 0
 

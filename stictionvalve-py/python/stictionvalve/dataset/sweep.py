@@ -1,0 +1,142 @@
+"""A sweep on dask.distributed: one task a partition, on a LocalCluster by default or on an
+existing scheduler, with a progress bar, resuming where an earlier run of the same sweep
+stopped.
+
+The output directory holds sweep.json (the settings: a second run with other settings is
+refused, not mixed in), traces/ and labels/ (one Parquet file a partition; pandas or pyarrow
+read either folder as one table). On a cluster the directory must be one every worker sees."""
+
+from dataclasses import asdict, dataclass
+import json
+from pathlib import Path
+import sys
+import time
+import uuid
+
+from . import partition as partitions
+from .engines import ENGINES
+from .partition import Settings
+
+FORMAT = 1
+
+
+@dataclass(frozen=True)
+class Outcome:
+    partitions: int
+    skipped: int  # already written by an earlier run
+    loops: int
+    failed: int
+    seconds: float
+
+
+def _settings_file(directory, settings):
+    """Writes sweep.json, or checks that the one there is this sweep's."""
+    path = directory / "sweep.json"
+    wanted = {"format": FORMAT, **asdict(settings)}
+    if path.exists():
+        found = json.loads(path.read_text())
+        if found != wanted:
+            changed = ", ".join(f"{k}: {found.get(k)!r} there, {v!r} now"
+                                for k, v in wanted.items() if found.get(k) != v)
+            raise ValueError(f"{directory} holds another sweep ({changed}): use another --out")
+        return
+    path.write_text(json.dumps(wanted, indent=2) + "\n")
+
+
+def _check(settings):
+    if settings.loops < 1:
+        raise ValueError(f"--loops {settings.loops}: a sweep needs at least one loop")
+    if settings.samples < 64:
+        raise ValueError(f"--samples {settings.samples}: a loop needs at least 64 samples")
+    if settings.partition_size < 1:
+        raise ValueError(f"--partition-size {settings.partition_size} must be at least 1")
+    if settings.engine not in ENGINES:
+        raise ValueError(f"--engine {settings.engine!r} is not an engine: {', '.join(ENGINES)}")
+    if settings.engine == "fmu" and not Path(settings.fmu).is_file():
+        raise ValueError(f"--fmu {settings.fmu!r}: the fmu engine needs the packaged FMU")
+
+
+class Progress:
+    """A one-line bar on stderr, redrawn as partitions finish."""
+
+    def __init__(self, total, shown):
+        self.total, self.shown, self.done, self.loops, self.failed = total, shown, 0, 0, 0
+        self.started = time.perf_counter()
+
+    def update(self, summary):
+        self.done += 1
+        self.loops += summary["loops"]
+        self.failed += summary["failed"]
+        if not self.shown:
+            return
+        width = 30
+        filled = width * self.done // max(self.total, 1)
+        rate = self.loops / max(time.perf_counter() - self.started, 1e-9)
+        sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} "
+                         f"partitions, {self.loops} loops ({self.failed} failed), "
+                         f"{rate:.0f} loops/s")
+        if self.done == self.total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def _client(scheduler, workers):
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler), None
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=40)
+    return Client(cluster), cluster
+
+
+def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
+    """Runs the sweep `settings` into the directory `out`: its Outcome."""
+    from dask.distributed import as_completed
+
+    _check(settings)
+    directory = Path(out).resolve()
+    directory.mkdir(parents=True, exist_ok=True)
+    _settings_file(directory, settings)
+    for stale in directory.glob("*/.part-*.tmp"):  # left by a run that was killed mid-write
+        stale.unlink()
+    todo = [p for p in range(settings.partitions) if not partitions.is_done(directory, p)]
+    skipped = settings.partitions - len(todo)
+    started = time.perf_counter()
+    owned = None
+    if client is None:
+        client, cluster = _client(scheduler, workers)
+        owned = (client, cluster)
+    bar = Progress(len(todo), progress)
+    try:
+        token = uuid.uuid4().hex  # task keys unique to this run on a shared scheduler
+        futures = [client.submit(partitions.run, settings, str(directory), p,
+                                 key=f"stictionvalve-partition-{token}-{p}")
+                   for p in todo]
+        for future in as_completed(futures):
+            bar.update(future.result())
+    finally:
+        if owned:
+            owned[0].close()
+            if owned[1] is not None:
+                owned[1].close()
+    failed = 0
+    loops = 0
+    if todo or skipped:
+        import pyarrow.parquet as pq
+
+        labels = pq.read_table(directory / "labels", columns=["status"]).column("status")
+        loops = len(labels)
+        failed = sum(1 for s in labels.to_pylist() if s != "ok")
+    return Outcome(partitions=settings.partitions, skipped=skipped, loops=loops, failed=failed,
+                   seconds=time.perf_counter() - started)
+
+
+def read(out):
+    """(labels, traces) of a sweep's directory as pandas DataFrames, in loop order."""
+    import pandas as pd
+
+    directory = Path(out)
+    labels = pd.read_parquet(directory / "labels").sort_values("loop", kind="stable")
+    traces = pd.read_parquet(directory / "traces").sort_values(["loop", "k"], kind="stable")
+    return labels.reset_index(drop=True), traces.reset_index(drop=True)

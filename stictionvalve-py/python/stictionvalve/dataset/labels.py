@@ -9,7 +9,8 @@ cycle gives evenly spaced crossings and a lasting autocorrelation; load noise fi
 loop gives a decaying one, whose crossings are irregular, or, when the load is slow, regular by
 chance but with little correlation left a period on (without that second test, 14 % of the
 stiction-free loops of a sweep were labelled oscillating; with it, 1 %). The amplitude is half
-PV's peak-to-peak, the mean over the whole periods in the window.
+PV's peak-to-peak, the mean over the whole periods in the window, after a moving average over a
+tenth of the period (measurement noise would otherwise add its own peaks; a sine loses 1.6 %).
 """
 
 from dataclasses import dataclass
@@ -66,9 +67,11 @@ def cycle(pv, ts):
     correlation = float(np.max(acf[max(1, int(0.7 * period)): int(1.3 * period) + 1]))
     if regularity <= REGULARITY or correlation < PERIOD_CORRELATION:
         return Cycle(False, math.nan, math.nan, regularity, correlation)
-    whole = int(len(pv) // period)
+    width = max(1, int(round(period / 10)))
+    smooth = np.convolve(pv, np.full(width, 1.0 / width), mode="valid")
+    whole = int(len(smooth) // period)
     length = int(round(period))
-    swings = [np.ptp(pv[int(round(i * period)): int(round(i * period)) + length])
+    swings = [np.ptp(smooth[int(round(i * period)): int(round(i * period)) + length])
               for i in range(whole)]
     return Cycle(True, period * ts, float(np.mean(swings)) / 2, regularity, correlation)
 

@@ -19,6 +19,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import closed_loop  # noqa: E402
+import dataset_report  # noqa: E402
 import fit_report  # noqa: E402
 from isa import platforms, reference, suite  # noqa: E402
 from isa.simulate import FMU, FMU3, ROOT, after_events, run, run_me, sampled_inputs  # noqa: E402
@@ -255,7 +256,7 @@ def platform_section():
     return "\n".join(rows)
 
 
-def write_pages(table, time_pngs, phase_pngs, loop_table, fmi3_tables, fit_md):
+def write_pages(table, time_pngs, phase_pngs, loop_table, fmi3_tables, fit_md, dataset_md):
     bench = bench_section()
     platform_md = platform_section()
     md = ["# StictionValve ISA report", "", INTRO, "", "## ISA pass table", "",
@@ -271,6 +272,7 @@ def write_pages(table, time_pngs, phase_pngs, loop_table, fmi3_tables, fit_md):
     md += ["", "## Closed loop: the limit cycle stiction causes", "", LOOP_TEXT, "",
            loop_table, "", "![closed loop](closed_loop.png)"]
     md += ["", "## Stiction from data", "", fit_md]
+    md += ["", "## A labelled dataset of sticky loops", "", dataset_md]
     md += ["", "## Platforms", "", platform_md]
     if bench:
         md += ["", "## Speed and memory (from `scripts/bench.sh`)", "", bench]
@@ -292,15 +294,8 @@ td.pass{background:#d7f5d7}td.fail{background:#f8d0d0}img{max-width:100%;border:
     body += ["<h2>Closed loop: the limit cycle stiction causes</h2>",
              f"<p>{html.escape(LOOP_TEXT)}</p>", markdown_to_html(loop_table),
              "<img src='closed_loop.png' alt='closed loop'>"]
-    body += ["<h2>Stiction from data</h2>"]
-    for block in fit_md.split("\n\n"):
-        if block.startswith("|"):
-            body.append(markdown_to_html(block))
-        elif block.startswith("!["):
-            name = block[block.index("(") + 1:-1]
-            body.append(f"<img src='{name}' alt='{name}'>")
-        else:
-            body.append(f"<p>{html.escape(block)}</p>")
+    body += ["<h2>Stiction from data</h2>", *blocks_to_html(fit_md)]
+    body += ["<h2>A labelled dataset of sticky loops</h2>", *blocks_to_html(dataset_md)]
     platform_rows, _, platform_note = platform_md.partition("\n\n")
     body += ["<h2>Platforms</h2>", markdown_to_html(platform_rows),
              f"<p>{html.escape(platform_note)}</p>"]
@@ -309,6 +304,20 @@ td.pass{background:#d7f5d7}td.fail{background:#f8d0d0}img{max-width:100%;border:
                  markdown_to_html(bench)]
     body.append("<p>CSV traces (time, OP, MV, expected MV) for every case and model: <code>traces/</code>.</p></body></html>")
     (OUT / "index.html").write_text("\n".join(body))
+
+
+def blocks_to_html(markdown):
+    """A section's Markdown blocks (paragraphs, tables, pictures) as HTML elements."""
+    out = []
+    for block in markdown.split("\n\n"):
+        if block.startswith("|"):
+            out.append(markdown_to_html(block))
+        elif block.startswith("!["):
+            name = block[block.index("(") + 1:-1]
+            out.append(f"<img src='{name}' alt='{name}'>")
+        else:
+            out.append(f"<p>{html.escape(block)}</p>")
+    return out
 
 
 def markdown_to_html(table):
@@ -331,7 +340,8 @@ def main():
     loop_rows = closed_loop.results()
     closed_loop.figure(loop_rows, OUT / "closed_loop.png")
     write_pages(table, time_pngs, phase_pngs, closed_loop.markdown(loop_rows), fmi3_section(table),
-                fit_report.section(OUT))
+                fit_report.section(OUT), dataset_report.section(OUT, ROOT / "target" / "dataset"
+                                                                / "report-sweep"))
     print(compact_markdown_table(table))
 
 

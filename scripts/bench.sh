@@ -2,7 +2,7 @@
 # Speed and memory, measured (not asserted): criterion benches of the C API against the floor
 # (the same three C calls on a minimal model), callgrind instruction counts, hour-long steps,
 # the instance harness (memory, 10,000 instantiate/free), and fmpy on the ISA suite beside a
-# pythonfmu FMU. Writes target/bench/summary.md.
+# pythonfmu FMU, and the sweep's loops per second. Writes target/bench/summary.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -21,6 +21,7 @@ command -v valgrind >/dev/null || {
 cargo bench --bench instances | tail -1 > target/bench/instances.json
 .venv/bin/python python/bench/fmpy_isa.py
 .venv/bin/python python/bench/simulate_speed.py
+.venv/bin/python python/bench/sweep_speed.py
 .venv/bin/python python/bench/summary.py
 # The report picks the table up (a section of its own).
 .venv/bin/python python/report.py > /dev/null

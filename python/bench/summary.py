@@ -32,6 +32,7 @@ def main():
     instances = json.loads((OUT / "instances.json").read_text())
     fmpy = json.loads((OUT / "fmpy.json").read_text())
     batch = json.loads((OUT / "simulate.json").read_text())
+    sweep = json.loads((OUT / "sweep.json").read_text())
     ratio = lambda loop: instructions[loop] / instructions["floor"]  # noqa: E731
     rows = [
         ("one sample through the C API (fmi2SetReal + fmi2DoStep + fmi2GetReal), Ts = 0",
@@ -76,6 +77,14 @@ def main():
         *((f"`stictionvalve.simulate`, model {model}, {batch['samples']:,} samples",
            f"{rate / 1e6:.0f} M samples/s", "best of 5, numpy in and out")
           for model, rate in batch["per_second"].items()),
+        *((f"`stictionvalve sweep --engine {run['engine']}`, {run['workers']} worker"
+           f"{'s' if run['workers'] > 1 else ''} (LocalCluster), {sweep['samples']:,} samples a "
+           "loop",
+           f"{run['loops_per_second']:.1f} loops/s",
+           f"{run['loops']} loops, Parquet written; worker memory {run['worker_rss_mb']:.0f} MB "
+           f"(peak {run['worker_peak_rss_mb']:.0f} MB); cluster start "
+           f"{run['cluster_start_seconds']:.1f} s apart")
+          for run in sweep["runs"]),
     ]
     lines = ["| what | figure | note |", "|---|---|---|"]
     lines += [f"| {what} | {figure} | {note} |" for what, figure, note in rows]

@@ -32,7 +32,9 @@ class Outcome:
 def _settings_file(directory, settings):
     """Writes sweep.json, or checks that the one there is this sweep's."""
     path = directory / "sweep.json"
-    wanted = {"format": FORMAT, **asdict(settings)}
+    from importlib.metadata import version
+
+    wanted = {"format": FORMAT, "package": version("stictionvalve"), **asdict(settings)}
     if path.exists():
         found = json.loads(path.read_text())
         if found != wanted:

@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import stictionvalve  # noqa: E402
 from scipy.optimize import differential_evolution, minimize  # noqa: E402
+from stictionvalve import fit_loop  # noqa: E402
 from stictionvalve.fit import _loss  # noqa: E402
 
 from isa import reference, suite  # noqa: E402
@@ -116,6 +117,77 @@ def loop_study(out_dir, count=50):
         "![fit_loop study](fit_loop_study.png)"])
 
 
+def dataset_study(out_dir, each=12, samples=4000, seed=99):
+    """fit_loop on loops of the sweep's distribution (revised valve, first-order process,
+    with measurement noise and an input load), the ones that oscillate and the ones that do
+    not: what the method can and cannot see."""
+    from stictionvalve.dataset import distribution, engines, labels
+
+    rows, index, found = [], 0, {True: 0, False: 0}
+    while min(found.values()) < each:
+        spec, drive = distribution.draw(seed, index, samples)
+        index += 1
+        if spec.model != "revised" or spec.process != "fopdt" or spec.S == 0:
+            continue
+        trace = engines.native(spec, drive)
+        oscillates = labels.cycle(trace["pv"][labels.window(samples)],
+                                  distribution.TS).oscillates
+        if found[oscillates] == each:
+            continue
+        found[oscillates] += 1
+        fit = fit_loop(trace["op"], trace["pv"], distribution.TS, grid=17, zooms=4)
+        rows.append((spec, oscillates, fit))
+    count = len(rows)
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for oscillates, colour, name in ((True, "tab:red", "oscillates"),
+                                     (False, "tab:gray", "no oscillation")):
+        part = [(spec, fit) for spec, osc, fit in rows if osc == oscillates]
+        ax.scatter([spec.J_over_sigma_load for spec, _ in part],
+                   [100 * abs(fit.S - spec.S) / spec.S for spec, _ in part], marker="o",
+                   c=colour, label=f"S, {name}")
+        ax.scatter([spec.J_over_sigma_load for spec, _ in part],
+                   [100 * abs(fit.J - spec.J) / max(spec.J, 1e-9) for spec, _ in part],
+                   marker="x", c=colour, label=f"J, {name}")
+    ax.set_xscale("log")
+    ax.set_yscale("symlog", linthresh=1)
+    ax.set_xlabel("J / sigma_load")
+    ax.set_ylabel("relative error of fit_loop (%)")
+    ax.legend(fontsize=8)
+    ax.set_title(f"fit_loop on {count} loops of the sweep's distribution (revised, FOPDT)")
+    fig.tight_layout()
+    fig.savefig(out_dir / "fit_loop_dataset.png", dpi=100)
+    plt.close(fig)
+    table = ["| loops | n | fit sees stiction | S error, median | J error, median |",
+             "|---|---|---|---|---|"]
+    for name, keep in (("oscillating", True), ("not oscillating", False)):
+        part = [(spec, fit) for spec, osc, fit in rows if osc == keep]
+        if not part:
+            continue
+        s_err = np.median([abs(f.S - sp.S) / sp.S for sp, f in part])
+        j_err = np.median([abs(f.J - sp.J) / max(sp.J, 1e-9) for sp, f in part])
+        seen = sum(f.oscillates for _, f in part)
+        table.append(f"| {name} | {len(part)} | {seen} | {100 * s_err:.1f} % | "
+                     f"{100 * j_err:.0f} % |")
+    return "\n".join([
+        f"The same fit on the first {each} oscillating and {each} non-oscillating loops drawn "
+        f"from the sweep's distribution "
+        f"(`stictionvalve.dataset.distribution`: revised valve, first-order process; unlike "
+        f"the study above, white measurement noise on PV and the load at the valve; "
+        f"{samples:,} samples), split by the dataset's oscillation label:", "",
+        *table, "",
+        "A loop without a stick-slip cycle (J at or below the load's standard deviation) has "
+        "nothing to fit: S and J come back anywhere, and the fit itself says so (a sticky "
+        "valve explains PV no better than a linear one: `fit.oscillates` is False). On the "
+        "oscillating loops S is found but J is underestimated: the process is fitted as an "
+        "equation error in differences, which white measurement noise biases (the pole comes "
+        "out too small, and a smaller slip jump fits the filtered cycle as well; without the "
+        "measurement noise the true J gives the smallest loss). An output-error inner fit "
+        "(the pole searched, the gain by least squares) was tried and did worse on the "
+        "study above, whose load is an equation error: the noise model decides, and "
+        "fit_loop does not estimate it.", "",
+        "![fit_loop on the dataset's loops](fit_loop_dataset.png)"])
+
+
 def section(out_dir):
     """Markdown of the section; writes fit_loss_map.png into out_dir."""
     loss_map(out_dir / "fit_loss_map.png")
@@ -133,4 +205,4 @@ def section(out_dir):
             "valve_estimation code, reimplemented with scipy on the same loss. Errors are the "
             "larger of |fs error| and |fd error|, in % of travel.")
     return "\n".join([text, "", *table, "", "![loss map](fit_loss_map.png)", "",
-                      loop_study(out_dir)])
+                      loop_study(out_dir), "", dataset_study(out_dir)])

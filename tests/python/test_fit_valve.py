@@ -46,21 +46,45 @@ def test_the_isa_ramp_with_pauses_gives_fs_and_fd_within_0_1_percent(model, valv
     assert abs(fit.fs - valve.fs) <= 0.1 and abs(fit.fd - valve.fd) <= 0.1, (fit.fs, fit.fd)
 
 
+# The nominal valve's J = 32.22 - 26.72 = 5.5 is exactly 22 of the dynamic ramp's 0.25 % steps:
+# He's model then meets a tie in its comparison, and its staircase holds a shape that only
+# J = 5.5 to the last bit gives (below). A hair off the tie, as any real valve is, He's model
+# is fitted like the rest.
+HAIR = 1e-7
+DYNAMIC_VALVES = [v if (v.name != "nominal") else suite.Valve("nominal", v.fs, v.fd + HAIR)
+                  for v in suite.VALVES]
+
+
 @pytest.mark.parametrize("model", sorted(suite.MODELS), ids=lambda m: suite.MODELS[m])
-@pytest.mark.parametrize("valve", suite.VALVES, ids=lambda v: v.name)
+@pytest.mark.parametrize("valve", DYNAMIC_VALVES, ids=lambda v: v.name)
 def test_the_isa_dynamic_ramp_gives_fs_to_its_resolution(model, valve):
     # The ramp moves OP by 0.25 % a sample, and a break-away happens at one sample or the
     # next: fs is known to that step, fd (the lag while moving) to 0.1 %.
-    if (suite.MODELS[model], valve.name) == ("he", "nominal"):
-        # He's staircase restarts every J: on this ramp the loss is a needle narrower than
-        # 0.01 % of travel in J (loss 0.01 at the truth, about 6 at J +- 0.1), which neither
-        # the grid nor a fine grid around the record's own reading hits. Known, measured.
-        pytest.xfail("He's model on the dynamic ramp: a needle narrower than the search")
     _, op = suite.TESTS["dynamic"]()
     fit = stictionvalve.fit_valve(op, record(model, op, valve.fs, valve.fd, seed=13),
                                   model=suite.MODELS[model])
     step = np.max(np.abs(np.diff(op)))
     assert abs(fit.fs - valve.fs) <= step and abs(fit.fd - valve.fd) <= 0.1, (fit.fs, fit.fd)
+
+
+def test_at_the_tie_hes_record_fits_only_the_exact_j():
+    # Why the nominal valve is moved by a hair above: with J exactly 22 ramp steps, He's MV on
+    # the dynamic ramp is matched by that J alone; 1e-12 either way changes the staircase (the
+    # loss jumps from the noise to tens of noise variances), so no search can land on it.
+    code = next(c for c, name in suite.MODELS.items() if name == "he")
+    _, op = suite.TESTS["dynamic"]()
+    valve = suite.VALVE_BY_NAME["nominal"]
+    mv = record(code, op, valve.fs, valve.fd, seed=13)
+    s = valve.fs + valve.fd
+
+    def loss(j):
+        simulated, _ = stictionvalve.simulate(op, (s + j) / 2, (s - j) / 2, model="he")
+        return float(np.mean((simulated - mv) ** 2))
+
+    j = valve.fs - valve.fd
+    assert j / np.max(np.abs(np.diff(op))) == pytest.approx(22, abs=1e-9)
+    assert loss(j) < 1.5 * NOISE ** 2
+    assert loss(j + 1e-12) > 40 * NOISE ** 2 and loss(j - 1e-12) > 40 * NOISE ** 2
 
 
 @pytest.mark.parametrize("test", ["baseline", "responseTime"])

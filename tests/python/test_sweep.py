@@ -225,3 +225,37 @@ def test_the_command_shows_progress_and_refuses_bad_settings(tmp_path):
         refused = subprocess.run([command, "sweep", "--seed", "1", "--out", tmp_path / "bad",
                                   *arguments], capture_output=True, text=True, timeout=60)
         assert refused.returncode == 2 and message in refused.stderr, refused.stderr
+
+
+def test_a_partition_whose_task_fails_is_reported_and_done_by_the_next_run(tmp_path, monkeypatch):
+    from dask.distributed import Client, LocalCluster
+
+    real = partition.run
+
+    def full_disk(settings, directory, number):
+        if number == 1:
+            raise OSError(28, "No space left on device")
+        return real(settings, directory, number)
+
+    settings = Settings(loops=6, seed=4, samples=300, partition_size=2)
+    # Threads in this process, so that the patched task is the one the workers run.
+    with LocalCluster(n_workers=1, processes=False, dashboard_address=":0") as cluster, \
+            Client(cluster) as client:
+        monkeypatch.setattr(partition, "run", full_disk)
+        outcome = run(settings, tmp_path, client=client, progress=False)
+    assert outcome.unwritten == {1: "OSError: [Errno 28] No space left on device"}
+    assert outcome.loops == 4
+    monkeypatch.setattr(partition, "run", real)
+    again = run(settings, tmp_path, progress=False)
+    assert (again.skipped, again.loops, again.unwritten) == (2, 6, {})
+
+
+def test_an_unreachable_scheduler_is_named(tmp_path):
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    with pytest.raises(ValueError, match=f"--scheduler tcp://127.0.0.1:{port}: no scheduler"):
+        run(Settings(loops=1, seed=1, samples=100), tmp_path, scheduler=f"tcp://127.0.0.1:{port}",
+            progress=False)

@@ -92,11 +92,22 @@ def sweep_command(args):
     settings = Settings(loops=args.loops, seed=args.seed, samples=args.samples,
                         partition_size=args.partition_size, engine=args.engine,
                         fmu=str(Path(args.fmu).resolve()) if args.engine == "fmu" else "")
-    outcome = run(settings, args.out, scheduler=args.scheduler, workers=args.workers,
-                  progress=not args.quiet)
+    try:
+        outcome = run(settings, args.out, scheduler=args.scheduler, workers=args.workers,
+                      progress=not args.quiet)
+    except KeyboardInterrupt:
+        print(f"\nstictionvalve sweep: interrupted; the partitions written stay in {args.out}, "
+              "and the same command again goes on from them", file=sys.stderr)
+        return 130
     print(f"{args.out}: {outcome.loops} loops in {outcome.partitions} partitions "
           f"({outcome.skipped} already written), {outcome.failed} failed, "
           f"{outcome.seconds:.1f} s")
+    for partition, reason in sorted(outcome.unwritten.items()):
+        print(f"partition {partition} not written: {reason}", file=sys.stderr)
+    if outcome.unwritten:
+        print("the same command again does the partitions not written", file=sys.stderr)
+        return 1
+    return 0
 
 
 def main(argv=None):
@@ -134,11 +145,10 @@ def main(argv=None):
     args = parser.parse_args(argv)
     command = fit_command if args.command == "fit" else sweep_command
     try:
-        command(args)
+        return command(args) or 0
     except (ValueError, FileNotFoundError) as e:
         print(f"stictionvalve {args.command}: {e}", file=sys.stderr)
         return 2
-    return 0
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ The output directory holds sweep.json (the settings: a second run with other set
 refused, not mixed in), traces/ and labels/ (one Parquet file a partition; pandas or pyarrow
 read either folder as one table). On a cluster the directory must be one every worker sees."""
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 import json
 from pathlib import Path
 import sys
@@ -18,6 +18,7 @@ from .engines import ENGINES
 from .partition import Settings
 
 FORMAT = 1
+CONNECT_TIMEOUT = "10s"
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,9 @@ class Outcome:
     loops: int
     failed: int
     seconds: float
+    # Partitions whose task itself failed (a worker lost for good, a full disk): not written,
+    # so the next run of the same sweep does them. {partition: reason}
+    unwritten: dict = field(default_factory=dict)
 
 
 def _settings_file(directory, settings):
@@ -86,7 +90,10 @@ def _client(scheduler, workers):
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler), None
+        try:
+            return Client(scheduler, timeout=CONNECT_TIMEOUT), None
+        except (OSError, TimeoutError) as e:
+            raise ValueError(f"--scheduler {scheduler}: no scheduler answers there ({e})") from e
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                            dashboard_address=":0", silence_logs=40)
     return Client(cluster), cluster
@@ -115,8 +122,14 @@ def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
         futures = [client.submit(partitions.run, settings, str(directory), p,
                                  key=f"stictionvalve-partition-{token}-{p}")
                    for p in todo]
+        unwritten = {}
         for future in as_completed(futures):
-            bar.update(future.result())
+            try:
+                bar.update(future.result())
+            except Exception as e:  # noqa: BLE001 - one partition lost is not the sweep lost
+                partition = int(future.key.rsplit("-", 1)[1])
+                unwritten[partition] = f"{type(e).__name__}: {e}"
+                bar.update({"loops": 0, "failed": 0})
     finally:
         if owned:
             owned[0].close()
@@ -131,7 +144,7 @@ def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
         loops = len(labels)
         failed = sum(1 for s in labels.to_pylist() if s != "ok")
     return Outcome(partitions=settings.partitions, skipped=skipped, loops=loops, failed=failed,
-                   seconds=time.perf_counter() - started)
+                   seconds=time.perf_counter() - started, unwritten=unwritten)
 
 
 def read(out):

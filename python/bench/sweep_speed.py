@@ -57,7 +57,7 @@ def measure(engine, workers, loops, partition_size):
 
 def main():
     rows = []
-    for engine, loops, partition_size in (("native", 2000, 100), ("fmu", 40, 5)):
+    for engine, loops, partition_size in (("native", 2000, 100), ("fmu", 200, 10)):
         for workers in (1, 2):
             row = measure(engine, workers, loops, partition_size)
             print(json.dumps(row))

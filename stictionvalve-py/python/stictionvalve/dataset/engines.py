@@ -63,9 +63,17 @@ class FmuValve:
         self.slave.exitInitializationMode()
 
     def run(self, spec, drive):
+        from fmpy.fmi2 import fmi2Boolean, fmi2Real, fmi2True, fmi2ValueReference
+
         self.start(spec)
-        slave, vr_op, vr_mv, vr_stuck = self.slave, [self.vr["OP"]], [self.vr["MV"]], [
-            self.vr["stuck"]]
+        # The master's calls with arrays made once (fmpy's setReal and getReal make new ctypes
+        # arrays on every call); fmpy still checks every status and raises on an error.
+        slave, component = self.slave, self.slave.component
+        set_real, do_step = slave.fmi2SetReal, slave.fmi2DoStep
+        get_real, get_boolean = slave.fmi2GetReal, slave.fmi2GetBoolean
+        vr_op, vr_mv, vr_stuck = ((fmi2ValueReference * 1)(self.vr[name])
+                                  for name in ("OP", "MV", "stuck"))
+        op_value, mv_value, stuck_value = (fmi2Real * 1)(), (fmi2Real * 1)(), (fmi2Boolean * 1)()
         pole, gain, offset = spec.difference_equation()
         kc, ki = spec.controller()
         sp, load, noise = drive.sp.tolist(), drive.load.tolist(), drive.noise.tolist()
@@ -81,16 +89,19 @@ class FmuValve:
             if 0.0 < raw < 100.0:
                 integral += ki * error
             op = min(max(raw, 0.0), 100.0)
-            slave.setReal(vr_op, [op])
-            slave.doStep(currentCommunicationPoint=k * TS, communicationStepSize=TS)
-            mv = slave.getReal(vr_mv)[0]
+            op_value[0] = op
+            set_real(component, vr_op, 1, op_value)
+            do_step(component, k * TS, TS, fmi2True)
+            get_real(component, vr_mv, 1, mv_value)
+            get_boolean(component, vr_stuck, 1, stuck_value)
+            mv = mv_value[0]
             inputs.append(mv + load[k])
             delayed = inputs[k - delay] if k >= delay else spec.op0
             y = pole * y + gain * delayed + offset
             ops.append(op)
             pvs.append(pv)
             mvs.append(mv)
-            stucks.append(slave.getBoolean(vr_stuck)[0])
+            stucks.append(stuck_value[0] != 0)
         slave.terminate()
         return {"op": np.array(ops), "pv": np.array(pvs), "mv": np.array(mvs),
                 "stuck": np.array(stucks, dtype=bool)}

@@ -69,33 +69,38 @@ def cluster():
 
 def test_a_worker_killed_mid_sweep_loses_no_loop_and_doubles_none(cluster, fmu, tmp_path):
     address, workers = cluster
-    settings = Settings(loops=24, seed=8, samples=2000, partition_size=2, engine="fmu",
+    # About 30 ms a loop through the FMU: 20 partitions of two loops keep both workers busy for
+    # well over a second, so the kill lands with most partitions still to do.
+    settings = Settings(loops=40, seed=8, samples=8000, partition_size=2, engine="fmu",
                         fmu=str(fmu))
     out = tmp_path / "on-cluster"
+    at_kill = []
 
     def kill_one_worker():
         wait_for(lambda: written(out) >= 2, 120, "no partition written")
         workers[0].send_signal(signal.SIGKILL)
+        at_kill.append(written(out))
 
     killer = threading.Thread(target=kill_one_worker)
     killer.start()
     outcome = run(settings, out, scheduler=address, progress=False)
     killer.join()
     assert workers[0].wait(timeout=10) == -signal.SIGKILL
-    assert (outcome.loops, outcome.failed) == (24, 0)
+    assert at_kill[0] < settings.partitions - 4, "the kill came mid-sweep"
+    assert (outcome.loops, outcome.failed, outcome.unwritten) == (40, 0, {})
     labels, traces = read(out)
-    assert labels["loop"].tolist() == list(range(24))
+    assert labels["loop"].tolist() == list(range(40))
     assert (labels["status"] == "ok").all()
-    assert not traces.duplicated(["loop", "k"]).any() and len(traces) == 24 * 2000
+    assert not traces.duplicated(["loop", "k"]).any() and len(traces) == 40 * 8000
     reference = tmp_path / "local"
-    run(Settings(loops=24, seed=8, samples=2000, partition_size=2), reference, progress=False)
+    run(Settings(loops=40, seed=8, samples=8000, partition_size=2), reference, progress=False)
     assert parquet_files(out) == parquet_files(reference)
 
 
 def test_a_killed_sweep_resumes_where_it_stopped(fmu, tmp_path):
     out = tmp_path / "killed"
-    command = [BIN / "stictionvalve", "sweep", "--loops", "30", "--seed", "9", "--samples",
-               "2000", "--partition-size", "2", "--engine", "fmu", "--fmu", str(fmu), "--out",
+    command = [BIN / "stictionvalve", "sweep", "--loops", "60", "--seed", "9", "--samples",
+               "8000", "--partition-size", "2", "--engine", "fmu", "--fmu", str(fmu), "--out",
                str(out), "--quiet"]
     first = subprocess.Popen(command, start_new_session=True, stdout=subprocess.DEVNULL,
                              stderr=subprocess.DEVNULL)
@@ -105,7 +110,7 @@ def test_a_killed_sweep_resumes_where_it_stopped(fmu, tmp_path):
         os.killpg(first.pid, signal.SIGKILL)  # the command and its LocalCluster's workers
         first.wait()
     done = written(out)
-    assert 3 <= done < 15
+    assert 3 <= done < 30
     before = {p: p.stat().st_mtime_ns for p in (out / "labels").glob("part-*.parquet")}
     second = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert second.returncode == 0, second.stderr
@@ -113,5 +118,5 @@ def test_a_killed_sweep_resumes_where_it_stopped(fmu, tmp_path):
     for path, mtime in before.items():
         assert path.stat().st_mtime_ns == mtime
     reference = tmp_path / "whole"
-    run(Settings(loops=30, seed=9, samples=2000, partition_size=2), reference, progress=False)
+    run(Settings(loops=60, seed=9, samples=8000, partition_size=2), reference, progress=False)
     assert parquet_files(out) == parquet_files(reference)

@@ -65,6 +65,17 @@ impl Component {
         }
     }
 
+    /// The instance behind `c` to look at before a call takes it (`None` as for
+    /// [`Component::from_raw`]).
+    ///
+    /// # Safety
+    /// As for [`Component::from_raw`], and no mutable borrow of the instance may be live.
+    #[inline(always)]
+    pub unsafe fn peek<'a>(c: fmi2Component) -> Option<&'a Component> {
+        // SAFETY: as promised by the caller.
+        unsafe { Self::from_raw(c) }.map(|component| &*component)
+    }
+
     /// Frees an instance made by [`Component::into_raw`].
     ///
     /// # Safety
@@ -274,6 +285,29 @@ pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status 
         }
     }
     refused_again(c, call, body)
+}
+
+/// [`hot_path`] out of line: a call's rarer body, reached by a tail call, so that the usual
+/// body's function keeps to a small frame (no registers to save for a call it makes).
+#[inline(never)]
+pub fn out_of_line(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
+    hot_path(c, call, body)
+}
+
+/// A step: `plain` on the hot path, or `logged` out of line when the instance logs step
+/// events (the logging body calls a formatter per event; the plain one calls nothing).
+#[inline(always)]
+pub fn unless_logging_events(
+    c: fmi2Component,
+    plain: impl HotBody,
+    logged: impl HotBody,
+) -> fmi2Status {
+    // SAFETY: an fmi2Component from the master is NULL or one this FMU returned, and no call
+    // holds it now.
+    if unsafe { Component::peek(c) }.is_some_and(|component| component.logger.events_enabled()) {
+        return out_of_line(c, Call::DoStep, logged);
+    }
+    hot_path(c, Call::DoStep, plain)
 }
 
 /// The refused (or NULL, or out-of-sequence) call of [`hot_path`], run again to say why.

@@ -10,9 +10,12 @@ use fmi_sys::fmi2::{
     fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, fmi2ValueReference,
 };
 
-use super::component::{Component, HotBody, arrays, arrays_mut, guard, hot_path, slice};
+use super::component::{
+    Component, HotBody, arrays, arrays_mut, guard, slice, unless_logging_events,
+};
 use super::logger::{Callback, Logger, c_string};
 use super::names::{FmiVersion, fmi2_name};
+use super::one_value::{GetOne, SetOne, one_or_several};
 use super::states;
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::{Slave, StepEvent};
@@ -252,7 +255,14 @@ macro_rules! get_set {
                     $slave_get(&component.slave, vrs, out)
                 }
             }
-            hot_path(c, $get_call, Arrays { vr, nvr, value })
+            let one = GetOne {
+                vr,
+                value,
+                values: 1,
+                null: "vr or value",
+                get: $slave_get,
+            };
+            one_or_several(c, $get_call, nvr, one, Arrays { vr, nvr, value })
         }
 
         /// # Safety
@@ -283,7 +293,14 @@ macro_rules! get_set {
                     $slave_set(&mut component.slave, vrs, input)
                 }
             }
-            hot_path(c, $set_call, Arrays { vr, nvr, value })
+            let one = SetOne {
+                vr,
+                value,
+                values: 1,
+                null: "vr or value",
+                set: $slave_set,
+            };
+            one_or_several(c, $set_call, nvr, one, Arrays { vr, nvr, value })
         }
     };
 }
@@ -518,22 +535,28 @@ pub unsafe extern "C" fn fmi2DoStep(
         h: f64,
     }
     impl HotBody for Step {
-        /// Two instances of the step: the one without event logging calls nothing per sample.
+        /// The step without event logging: it calls nothing per sample.
         #[inline(always)]
         fn run(self, component: &mut Component) -> ValveResult<()> {
-            let Step { t, h } = self;
-            if component.logger.events_enabled() {
-                let logger = &component.logger;
-                component
-                    .slave
-                    .do_step(t, h, |event| log_step_event(logger, event))
-            } else {
-                component.slave.do_step(t, h, |_| {})
-            }
+            component.slave.do_step(self.t, self.h, |_| {})
         }
     }
-    let (t, h) = (current_communication_point, communication_step_size);
-    hot_path(c, Call::DoStep, Step { t, h })
+    #[derive(Clone, Copy)]
+    struct LoggedStep(Step);
+    impl HotBody for LoggedStep {
+        #[inline(always)]
+        fn run(self, component: &mut Component) -> ValveResult<()> {
+            let logger = &component.logger;
+            component
+                .slave
+                .do_step(self.0.t, self.0.h, |event| log_step_event(logger, event))
+        }
+    }
+    let step = Step {
+        t: current_communication_point,
+        h: communication_step_size,
+    };
+    unless_logging_events(c, step, LoggedStep(step))
 }
 
 /// Logs a step event: out of line, so that a step's hot path carries no formatting.

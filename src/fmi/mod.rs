@@ -8,4 +8,5 @@ mod fmi3;
 mod logger;
 mod model_exchange;
 mod names;
+mod one_value;
 mod states;

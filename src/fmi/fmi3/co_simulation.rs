@@ -7,10 +7,9 @@ use fmi_sys::fmi3::{
     fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Int32, fmi3Status, fmi3ValueReference,
 };
 
-use crate::fmi::component::{Component, HotBody, hot_path, unsupported_call};
+use crate::fmi::component::{Component, HotBody, unless_logging_events, unsupported_call};
 use crate::fmi::exports::log_step_event;
 use crate::refusal::{Refusal, ValveResult};
-use crate::state_machine::Call;
 
 /// # Safety
 /// `instance` is NULL or an instance of this FMU; the out-pointers are writable.
@@ -25,8 +24,10 @@ pub unsafe extern "C" fn fmi3DoStep(
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
+    /// LOGGED: the instance logs step events (a formatter per event, out of line); the
+    /// other step calls nothing per sample.
     #[derive(Clone, Copy)]
-    struct Step {
+    struct Step<const LOGGED: bool> {
         t: f64,
         h: f64,
         event_handling_needed: *mut fmi3Boolean,
@@ -34,7 +35,7 @@ pub unsafe extern "C" fn fmi3DoStep(
         early_return: *mut fmi3Boolean,
         last_successful_time: *mut fmi3Float64,
     }
-    impl HotBody for Step {
+    impl<const LOGGED: bool> HotBody for Step<LOGGED> {
         #[inline(always)]
         fn run(self, component: &mut Component) -> ValveResult<()> {
             // Checked before the step, so that a refusal changes nothing.
@@ -52,9 +53,7 @@ pub unsafe extern "C" fn fmi3DoStep(
                            lastSuccessfulTime",
                 });
             };
-            // Two instances of the step: the one without event logging calls nothing per
-            // sample.
-            if component.logger.events_enabled() {
+            if LOGGED {
                 let logger = &component.logger;
                 component
                     .slave
@@ -69,7 +68,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             Ok(())
         }
     }
-    let body = Step {
+    let plain = Step::<false> {
         t: current_communication_point,
         h: communication_step_size,
         event_handling_needed,
@@ -77,7 +76,15 @@ pub unsafe extern "C" fn fmi3DoStep(
         early_return,
         last_successful_time,
     };
-    hot_path(instance, Call::DoStep, body)
+    let logged = Step::<true> {
+        t: plain.t,
+        h: plain.h,
+        event_handling_needed,
+        terminate_simulation,
+        early_return,
+        last_successful_time,
+    };
+    unless_logging_events(instance, plain, logged)
 }
 
 /// Step Mode is entered from Co-Simulation Event Mode, which this FMU does not have (after

@@ -8,7 +8,8 @@ use fmi_sys::fmi3::{
     fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3ValueReference,
 };
 
-use crate::fmi::component::{Component, HotBody, arrays, arrays_mut, hot_path, outside_the_table};
+use crate::fmi::component::{Component, HotBody, arrays, arrays_mut, outside_the_table};
+use crate::fmi::one_value::{GetOne, SetOne, one_or_several};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::Call;
@@ -67,13 +68,20 @@ macro_rules! get_set {
                     $slave_get(&component.slave, vrs, out)
                 }
             }
-            let body = Arrays {
+            let one = GetOne {
+                vr: value_references,
+                value: values,
+                values: n_values,
+                null: "valueReferences or values",
+                get: $slave_get,
+            };
+            let several = Arrays {
                 vr: value_references,
                 nvr: n_value_references,
                 value: values,
                 n_values,
             };
-            hot_path(instance, $get_call, body)
+            one_or_several(instance, $get_call, n_value_references, one, several)
         }
 
         /// # Safety
@@ -112,13 +120,20 @@ macro_rules! get_set {
                     $slave_set(&mut component.slave, vrs, input)
                 }
             }
-            let body = Arrays {
+            let one = SetOne {
+                vr: value_references,
+                value: values,
+                values: n_values,
+                null: "valueReferences or values",
+                set: $slave_set,
+            };
+            let several = Arrays {
                 vr: value_references,
                 nvr: n_value_references,
                 value: values,
                 n_values,
             };
-            hot_path(instance, $set_call, body)
+            one_or_several(instance, $set_call, n_value_references, one, several)
         }
     };
 }

@@ -1,0 +1,94 @@
+//! Get and set calls of one value, the call masters make every step, on a body of their own:
+//! the same checks and the same slave accessor as any other count, but with the several-values
+//! path out of line and reached by a tail call, so that the one-value call keeps to a small
+//! frame with no saved registers (measured with callgrind: fmi2SetReal 72 -> 55 instructions,
+//! fmi2GetReal 44 -> 37).
+
+use fmi_sys::fmi2::{fmi2Component, fmi2Status};
+
+use super::component::{Component, HotBody, hot_path, out_of_line};
+use crate::refusal::{Refusal, ValveResult};
+use crate::slave::Slave;
+use crate::state_machine::Call;
+
+/// A getter of one value: `vr` and `value` point to one element each (checked for NULL);
+/// `values` is the count the master gave for `value` (FMI 3.0 passes it; FMI 2.0's is 1).
+#[derive(Clone, Copy)]
+pub struct GetOne<T: Copy, F: Copy> {
+    pub vr: *const u32,
+    pub value: *mut T,
+    pub values: usize,
+    pub null: &'static str,
+    pub get: F,
+}
+
+impl<T: Copy, F: Copy + Fn(&Slave, &[u32], &mut [T]) -> ValveResult<()>> HotBody for GetOne<T, F> {
+    #[inline(always)]
+    fn run(self, component: &mut Component) -> ValveResult<()> {
+        if self.values != 1 {
+            return Err(Refusal::ValueCount {
+                vrs: 1,
+                values: self.values,
+            });
+        }
+        if self.vr.is_null() || self.value.is_null() {
+            return Err(Refusal::NullArgument { what: self.null });
+        }
+        // SAFETY: non-null, and the master passes arrays of one element.
+        let (vrs, out) = unsafe {
+            (
+                std::slice::from_raw_parts(self.vr, 1),
+                std::slice::from_raw_parts_mut(self.value, 1),
+            )
+        };
+        (self.get)(&component.slave, vrs, out)
+    }
+}
+
+/// A setter of one value, as [`GetOne`].
+#[derive(Clone, Copy)]
+pub struct SetOne<T: Copy, F: Copy> {
+    pub vr: *const u32,
+    pub value: *const T,
+    pub values: usize,
+    pub null: &'static str,
+    pub set: F,
+}
+
+impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> HotBody for SetOne<T, F> {
+    #[inline(always)]
+    fn run(self, component: &mut Component) -> ValveResult<()> {
+        if self.values != 1 {
+            return Err(Refusal::ValueCount {
+                vrs: 1,
+                values: self.values,
+            });
+        }
+        if self.vr.is_null() || self.value.is_null() {
+            return Err(Refusal::NullArgument { what: self.null });
+        }
+        // SAFETY: non-null, and the master passes arrays of one element.
+        let (vrs, input) = unsafe {
+            (
+                std::slice::from_raw_parts(self.vr, 1),
+                std::slice::from_raw_parts(self.value, 1),
+            )
+        };
+        (self.set)(&mut component.slave, vrs, input)
+    }
+}
+
+/// `one` when the call has one value reference, else `several` out of line (a tail call).
+#[inline(always)]
+pub fn one_or_several(
+    c: fmi2Component,
+    call: Call,
+    references: usize,
+    one: impl HotBody,
+    several: impl HotBody,
+) -> fmi2Status {
+    if references != 1 {
+        return out_of_line(c, call, several);
+    }
+    hot_path(c, call, one)
+}

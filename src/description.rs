@@ -74,6 +74,32 @@ pub(crate) fn provenance(generated_at: &str) -> Provenance {
     }
 }
 
+/// What every variable element of either version begins with: name, value reference,
+/// description, causality, variability.
+#[derive(Serialize)]
+pub(crate) struct VariableHeader {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+}
+
+pub(crate) fn variable_header(v: &Variable) -> VariableHeader {
+    VariableHeader {
+        name: v.name,
+        value_reference: v.vr,
+        description: v.description,
+        causality: v.causality.as_str(),
+        variability: v.variability.as_str(),
+    }
+}
+
 /// A variable's start, min and max as the XML writes them (integers without a point).
 #[derive(Serialize)]
 pub(crate) struct ValueAttributes {
@@ -193,16 +219,8 @@ struct ModelVariables {
 
 #[derive(Serialize)]
 struct ScalarVariable {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@valueReference")]
-    value_reference: u32,
-    #[serde(rename = "@description")]
-    description: &'static str,
-    #[serde(rename = "@causality")]
-    causality: &'static str,
-    #[serde(rename = "@variability")]
-    variability: &'static str,
+    #[serde(flatten)]
+    header: VariableHeader,
     #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
     real: Option<TypeAttributes>,
     #[serde(rename = "Integer", skip_serializing_if = "Option::is_none")]
@@ -254,11 +272,7 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
         VarType::Boolean => boolean = Some(attributes),
     }
     ScalarVariable {
-        name: v.name,
-        value_reference: v.vr,
-        description: v.description,
-        causality: v.causality.as_str(),
-        variability: v.variability.as_str(),
+        header: variable_header(v),
         real,
         integer,
         boolean,

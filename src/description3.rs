@@ -7,8 +7,9 @@
 use serde::Serialize;
 
 use crate::description::{
-    DefaultExperiment, LogCategories, Provenance, UnitDefinitions, ValueAttributes,
+    DefaultExperiment, LogCategories, Provenance, UnitDefinitions, ValueAttributes, VariableHeader,
     default_experiment, log_categories, provenance, unit_definitions, value_attributes,
+    variable_header,
 };
 use crate::variables::{
     self, Causality, INDEPENDENT, MODEL_IDENTIFIER, MODEL_NAME, PERCENT, SECOND, VARIABLES,
@@ -137,16 +138,8 @@ enum TypedVariable {
 
 #[derive(Serialize)]
 struct VariableAttributes {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@valueReference")]
-    value_reference: u32,
-    #[serde(rename = "@description")]
-    description: &'static str,
-    #[serde(rename = "@causality")]
-    causality: &'static str,
-    #[serde(rename = "@variability")]
-    variability: &'static str,
+    #[serde(flatten)]
+    header: VariableHeader,
     #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
     declared_type: Option<&'static str>,
     #[serde(flatten)]
@@ -171,11 +164,7 @@ struct Unknown {
 
 fn typed_variable(v: &Variable) -> TypedVariable {
     let attributes = VariableAttributes {
-        name: v.name,
-        value_reference: v.vr,
-        description: v.description,
-        causality: v.causality.as_str(),
-        variability: v.variability.as_str(),
+        header: variable_header(v),
         declared_type: v.unit.map(declared_type),
         values: value_attributes(v),
     };

@@ -121,32 +121,31 @@ def dataset_study(out_dir, each=12, samples=4000, seed=99):
     """fit_loop on loops of the sweep's distribution (revised valve, first-order process,
     with measurement noise and an input load), the ones that oscillate and the ones that do
     not: what the method can and cannot see."""
-    from stictionvalve.dataset import distribution, engines, labels
+    from stictionvalve.dataset import Settings, distribution, partition
 
+    # The loops as a sweep would write them (drawn, simulated, labelled), one at a time.
+    settings = Settings(loops=1, seed=seed, samples=samples)
     rows, index, found = [], 0, {True: 0, False: 0}
     while min(found.values()) < each:
-        spec, drive = distribution.draw(seed, index, samples)
+        label, trace = partition.simulate_loop(settings, index)
         index += 1
-        if spec.model != "revised" or spec.process != "fopdt" or spec.S == 0:
+        if (label["model"], label["process"]) != ("revised", "fopdt") or label["S"] == 0:
             continue
-        trace = engines.native(spec, drive)
-        oscillates = labels.cycle(trace["pv"][labels.window(samples)],
-                                  distribution.TS).oscillates
-        if found[oscillates] == each:
+        if found[label["oscillates"]] == each:
             continue
-        found[oscillates] += 1
+        found[label["oscillates"]] += 1
         fit = fit_loop(trace["op"], trace["pv"], distribution.TS, grid=17, zooms=4)
-        rows.append((spec, oscillates, fit))
+        rows.append((label, label["oscillates"], fit))
     count = len(rows)
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for oscillates, colour, name in ((True, "tab:red", "oscillates"),
                                      (False, "tab:gray", "no oscillation")):
-        part = [(spec, fit) for spec, osc, fit in rows if osc == oscillates]
-        ax.scatter([spec.J_over_sigma_load for spec, _ in part],
-                   [100 * abs(fit.S - spec.S) / spec.S for spec, _ in part], marker="o",
+        part = [(truth, fit) for truth, osc, fit in rows if osc == oscillates]
+        ax.scatter([truth["J_over_sigma_load"] for truth, _ in part],
+                   [100 * abs(fit.S - truth["S"]) / truth["S"] for truth, _ in part], marker="o",
                    c=colour, label=f"S, {name}")
-        ax.scatter([spec.J_over_sigma_load for spec, _ in part],
-                   [100 * abs(fit.J - spec.J) / max(spec.J, 1e-9) for spec, _ in part],
+        ax.scatter([truth["J_over_sigma_load"] for truth, _ in part],
+                   [100 * abs(fit.J - truth["J"]) / max(truth["J"], 1e-9) for truth, _ in part],
                    marker="x", c=colour, label=f"J, {name}")
     ax.set_xscale("log")
     ax.set_yscale("symlog", linthresh=1)
@@ -160,11 +159,11 @@ def dataset_study(out_dir, each=12, samples=4000, seed=99):
     table = ["| loops | n | fit sees stiction | S error, median | J error, median |",
              "|---|---|---|---|---|"]
     for name, keep in (("oscillating", True), ("not oscillating", False)):
-        part = [(spec, fit) for spec, osc, fit in rows if osc == keep]
+        part = [(truth, fit) for truth, osc, fit in rows if osc == keep]
         if not part:
             continue
-        s_err = np.median([abs(f.S - sp.S) / sp.S for sp, f in part])
-        j_err = np.median([abs(f.J - sp.J) / max(sp.J, 1e-9) for sp, f in part])
+        s_err = np.median([abs(f.S - truth["S"]) / truth["S"] for truth, f in part])
+        j_err = np.median([abs(f.J - truth["J"]) / max(truth["J"], 1e-9) for truth, f in part])
         seen = sum(f.oscillates for _, f in part)
         table.append(f"| {name} | {len(part)} | {seen} | {100 * s_err:.1f} % | "
                      f"{100 * j_err:.0f} % |")

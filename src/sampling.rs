@@ -41,6 +41,9 @@ fn last_at_or_before(t: f64, ts: f64, inverse_ts: f64) -> Option<i64> {
     Some(n)
 }
 
+/// The instants of a cache that knows none: every time is past them, so no step is settled.
+const UNKNOWN: f64 = f64::NEG_INFINITY;
+
 /// Within this the neighbouring instants are far inside [`MAX_SAMPLE_INDEX`], so the quick
 /// answer can never accept what `last_at_or_before` would refuse.
 const FAST_COUNT_LIMIT: i64 = (MAX_SAMPLE_INDEX as i64) / 2;
@@ -54,15 +57,28 @@ pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
     SampleCache::default().samples(t, t + h, ts)
 }
 
-/// What the last step or event left for the next one: 1/Ts and the first sample index after
-/// the time it sampled up to, the likely answer for the next step. A cache, not state: every
-/// answer is checked against the instants themselves (or computed afresh), so copies and
-/// comparisons of the slave ignore it.
-#[derive(Clone, Copy, Debug, Default)]
+/// What the last step or event left for the next one: 1/Ts, the time it sampled up to, the
+/// first sample index after that time and the instants of that index and the one after: the
+/// likely answer for the next step. A cache, not state: every answer is either the one the
+/// same input gave last time or checked against the instants themselves (or computed
+/// afresh), so copies and comparisons of the slave ignore it.
+#[derive(Clone, Copy, Debug)]
 pub struct SampleCache {
     ts: f64,
     inverse_ts: f64,
+    /// The `to` of the last [`Self::samples`] (NaN before the first: it equals nothing).
+    until: f64,
     next: i64,
+    /// `next as f64 * ts` and `(next + 1) as f64 * ts`, the expressions the general answer
+    /// compares with; [`UNKNOWN`] when `next` is too far out for the quick answer.
+    at_next: f64,
+    at_following: f64,
+}
+
+impl Default for SampleCache {
+    fn default() -> Self {
+        Self::for_period(0.0)
+    }
 }
 
 impl PartialEq for SampleCache {
@@ -72,22 +88,83 @@ impl PartialEq for SampleCache {
 }
 
 impl SampleCache {
+    fn for_period(ts: f64) -> Self {
+        let mut cache = SampleCache {
+            ts,
+            inverse_ts: 1.0 / ts,
+            until: f64::NAN,
+            next: 0,
+            at_next: UNKNOWN,
+            at_following: UNKNOWN,
+        };
+        cache.go_on_from(0);
+        cache
+    }
+
+    /// Records `next` as the first index after the last step.
+    #[inline(always)]
+    fn go_on_from(&mut self, next: i64) {
+        self.next = next;
+        if (-FAST_COUNT_LIMIT..FAST_COUNT_LIMIT).contains(&next) {
+            self.at_next = next as f64 * self.ts;
+            self.at_following = (next + 1) as f64 * self.ts;
+        } else {
+            self.at_next = UNKNOWN;
+            self.at_following = UNKNOWN;
+        }
+    }
+
     /// The sample indices n with from < n·Ts <= to (within the tolerance); `None` beyond
     /// [`MAX_SAMPLE_INDEX`].
     #[inline(always)]
     pub fn samples(&mut self, from: f64, to: f64, ts: f64) -> Option<Range<i64>> {
+        if let Some(instant) = self.going_on(from, to, ts) {
+            return Some(match instant {
+                Some(n) => n..n + 1,
+                None => self.next..self.next,
+            });
+        }
         if self.ts != ts {
-            *self = SampleCache {
-                ts,
-                inverse_ts: 1.0 / ts,
-                next: 0,
-            };
+            *self = SampleCache::for_period(ts);
         }
         let first = self.last_at_or_before(from)? + 1;
         let last = self.last_at_or_before(to)?;
         let range = first..(last + 1).max(first);
-        self.next = range.end;
+        self.until = to;
+        self.go_on_from(range.end);
         Some(range)
+    }
+
+    /// [`Self::samples`] for the usual step: one that starts where the last one ended and
+    /// reaches at most one instant further. `Some` of the index of the instant it holds, if
+    /// any; `None` for any other step (nothing changes then).
+    ///
+    /// Exact: the last step's end `until` had its last instant at index `next - 1`, so (the
+    /// tolerance growing with t) this step's end has it there or later, and the two compares
+    /// with the next two instants are those that settle the general answer.
+    #[inline(always)]
+    pub fn going_on(&mut self, from: f64, to: f64, ts: f64) -> Option<Option<i64>> {
+        if self.ts != ts || from != self.until {
+            return None;
+        }
+        let limit = to + tolerance(to, ts);
+        let next = self.next;
+        if limit < self.at_next {
+            self.until = to;
+            return Some(None);
+        }
+        if limit < self.at_following {
+            self.until = to;
+            // The instant after the next is already known.
+            self.next = next + 1;
+            self.at_next = self.at_following;
+            self.at_following = (next + 2) as f64 * ts;
+            if next + 1 >= FAST_COUNT_LIMIT {
+                self.go_on_from(next + 1);
+            }
+            return Some(Some(next));
+        }
+        None
     }
 
     /// [`last_at_or_before`], trying first the answers a step that goes on from the last one
@@ -138,6 +215,37 @@ mod tests {
         // A jump elsewhere (a restored state) is recomputed, not continued.
         assert_eq!(cache.samples(0.5, 0.52, ts), samples_in(0.5, 0.02, ts));
         assert_eq!(cache.samples(0.0, 0.01, 0.02), samples_in(0.0, 0.01, 0.02));
+    }
+
+    /// The indices n with from < n·Ts <= to, by looking at every index near them.
+    fn by_inspection(from: f64, to: f64, ts: f64) -> Vec<i64> {
+        let on_or_before = |t: f64, n: i64| n as f64 * ts <= t + tolerance(t, ts);
+        let around = (from / ts) as i64 - 3..=(to / ts) as i64 + 3;
+        around
+            .filter(|&n| !on_or_before(from, n) && on_or_before(to, n))
+            .collect()
+    }
+
+    #[test]
+    fn the_cache_finds_the_instants_inspection_finds_whether_steps_go_on_or_jump() {
+        let mut cache = SampleCache::default();
+        let (mut t, ts) = (0.0, 0.01);
+        for k in 0..30_000 {
+            let h = [0.01, 0.01, 0.001, 0.0099999, 0.01 - 1.5e-9, 0.03, 0.005, 0.005][k % 8];
+            // Some steps start a rounding error, a tolerance or a jump away from the last end.
+            let from = match k % 7 {
+                3 => t + 1e-15,
+                // Within the tolerance of an instant the last step ended just short of.
+                4 => t + 0.9e-9,
+                5 => t - 1e-15,
+                6 if k % 700 == 6 => t + 0.013,
+                _ => t,
+            };
+            let expected = by_inspection(from, from + h, ts);
+            let found: Vec<i64> = cache.samples(from, from + h, ts).expect("near").collect();
+            assert_eq!(found, expected, "step {k} from {from} by {h}");
+            t = from + h;
+        }
     }
 
     #[test]

@@ -12,6 +12,7 @@ use crate::variables::{
 };
 
 mod model_exchange;
+mod usual_step;
 pub use model_exchange::EventInfo;
 
 use crate::refusal::{Refusal, ValveResult};
@@ -106,22 +107,24 @@ struct Instants {
 }
 
 impl Instants {
+    /// The time of sample `n` and the OP it samples (Ts = 0: the one sample, at t).
+    #[inline(always)]
+    fn at(&self, n: i64) -> (f64, f64) {
+        if self.ts == 0.0 {
+            return (self.t, self.op);
+        }
+        let time = n as f64 * self.ts;
+        (time, self.op + self.slope * (time - self.t))
+    }
+
     #[inline(always)]
     fn sample(self, running: &mut Running, on_event: &mut impl FnMut(StepEvent)) {
-        let Instants {
-            samples,
-            ts,
-            t,
-            op,
-            slope,
-        } = self;
         // Once per step at its start (Ts = 0), or the one instant a step of Ts holds: no
         // fixed point to look for.
-        let single = if ts == 0.0 {
-            Some((t, op))
-        } else if samples.end - samples.start == 1 {
-            let time = samples.start as f64 * ts;
-            Some((time, op + slope * (time - t)))
+        let single = if self.ts == 0.0 {
+            Some(self.at(0))
+        } else if self.samples.end - self.samples.start == 1 {
+            Some(self.at(self.samples.start))
         } else {
             None
         };
@@ -129,12 +132,11 @@ impl Instants {
             running.sample_at(time, u, on_event);
             return;
         }
-        let end = samples.end;
-        for n in samples {
-            let time = n as f64 * ts;
-            let u = op + slope * (time - t);
+        let end = self.samples.end;
+        for n in self.samples.clone() {
+            let (time, u) = self.at(n);
             // Only worth knowing when samples are left in this step to skip.
-            let held = slope == 0.0 && n + 1 < end;
+            let held = self.slope == 0.0 && n + 1 < end;
             let previous = held.then(|| running.valve.clone());
             running.sample_at(time, u, on_event);
             // The same input into the same state gives the same state: nothing more to do.
@@ -589,6 +591,34 @@ impl Slave {
         h: f64,
         mut on_event: impl FnMut(StepEvent),
     ) -> ValveResult<()> {
+        self.check_step(t, h)?;
+        let samples = if self.ts > 0.0 {
+            match self.samples.samples(t, t + h, self.ts) {
+                Some(samples) => samples,
+                None => {
+                    return Err(Refusal::StepTooFarForInstants {
+                        t,
+                        end: t + h,
+                        ts: self.ts,
+                    });
+                }
+            }
+        } else {
+            0..1
+        };
+        self.check_extrapolation(h, samples.end - samples.start)?;
+        let instants = self.instants(t, samples);
+        let Some(running) = self.running.as_mut() else {
+            return Err(Refusal::NotInitialised);
+        };
+        instants.sample(running, &mut on_event);
+        self.end_step(t + h);
+        Ok(())
+    }
+
+    /// The checks of a step before its samples are known (see [`Self::do_step`]).
+    #[inline(always)]
+    fn check_step(&self, t: f64, h: f64) -> ValveResult<()> {
         self.require(Call::DoStep)?;
         // Finiteness by float compares (NaN fails every one): `is_finite` is integer work on
         // the bits, and these run on every step.
@@ -618,44 +648,43 @@ impl Slave {
         if !finite(self.op) {
             return Err(Refusal::OpNotFinite { op: self.op, t });
         }
+        Ok(())
+    }
+
+    /// The checks of an extrapolated OP (an input derivative with Ts > 0) over `samples`
+    /// samples of a step of `h`.
+    #[inline(always)]
+    fn check_extrapolation(&self, h: f64, samples: i64) -> ValveResult<()> {
         let (op, slope, ts) = (self.op, self.op_slope, self.ts);
-        let samples = if ts > 0.0 {
-            match self.samples.samples(t, t + h, ts) {
-                Some(samples) => samples,
-                None => {
-                    return Err(Refusal::StepTooFarForInstants { t, end: t + h, ts });
-                }
-            }
-        } else {
-            0..1
-        };
         if slope != 0.0 && ts > 0.0 {
             if !(op + slope * h).is_finite() {
                 return Err(Refusal::ExtrapolationNotFinite { op, slope, h });
             }
-            if samples.end - samples.start > MAX_VARYING_SAMPLES_PER_STEP {
-                return Err(Refusal::TooManyVaryingSamples {
-                    h,
-                    samples: samples.end - samples.start,
-                    ts,
-                });
+            if samples > MAX_VARYING_SAMPLES_PER_STEP {
+                return Err(Refusal::TooManyVaryingSamples { h, samples, ts });
             }
         }
-        let Some(running) = self.running.as_mut() else {
-            return Err(Refusal::NotInitialised);
-        };
-        let instants = Instants {
-            samples,
-            ts,
-            t,
-            op,
-            slope,
-        };
-        instants.sample(running, &mut on_event);
-        self.time = t + h;
-        self.sampled_until = self.time;
-        self.op_slope = 0.0;
         Ok(())
+    }
+
+    /// The instants `samples` of a step from `t`, with the OP each samples.
+    #[inline(always)]
+    fn instants(&self, t: f64, samples: std::ops::Range<i64>) -> Instants {
+        Instants {
+            samples,
+            ts: self.ts,
+            t,
+            op: self.op,
+            slope: self.op_slope,
+        }
+    }
+
+    /// A step's end: the new time, and the input derivative used up.
+    #[inline(always)]
+    fn end_step(&mut self, end: f64) {
+        self.time = end;
+        self.sampled_until = end;
+        self.op_slope = 0.0;
     }
 
     /// Copies everything an FMU state must hold.

@@ -230,10 +230,19 @@ pub fn guarded(
 }
 
 /// The body of a hot entry point: the call's arguments, and what to do with them. A trait with
-/// an always-inlined method rather than a closure, so that [`hot_path`] and
-/// [`refused_again`] each get the body inlined, not a shared out-of-line copy.
+/// always-inlined methods rather than a closure, so that [`hot_path`] and [`in_full`] each get
+/// the body inlined, not a shared out-of-line copy.
 pub trait HotBody: Copy {
+    /// The call in full: done, or refused with why.
     fn run(self, component: &mut Component) -> ValveResult<()>;
+
+    /// The usual case of the call, on the hot path: true when done as [`Self::run`] would
+    /// have done it; false when it declines, having changed nothing, and `run` must be asked.
+    /// By default `run` itself, its refusal dropped (it is said again by `run`, out of line).
+    #[inline(always)]
+    fn run_usual(self, component: &mut Component) -> bool {
+        self.run(component).is_ok()
+    }
 }
 
 /// An FMI 3.0 function that has no place in the core's call table (the types the valve has no
@@ -265,11 +274,12 @@ pub fn unsupported_call(c: fmi2Component, function: &'static str, why: &'static 
     })
 }
 
-/// A hot entry point (get, set, step): [`guarded`]'s checks and body, arranged so that the
-/// successful call makes no call of its own. A refused call changes nothing (every check comes
-/// before the first change), so on a refusal the same body simply runs again through
-/// [`guarded`], out of line, which writes the message: one code path, and the hot one never
-/// carries a refusal's payload.
+/// A hot entry point (get, set, step): [`guarded`]'s checks and the body's usual case,
+/// arranged so that the successful call makes no call of its own and every other way out is a
+/// tail call. A declined or refused call has changed nothing (every check comes before the
+/// first change), so the same body simply runs again in full through [`guarded`], out of line,
+/// which does the rarer cases and writes the refusals' messages: one code path, and the hot one
+/// never carries a refusal's payload.
 #[inline(always)]
 pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
     // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
@@ -277,14 +287,21 @@ pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status 
         && component.slave.require(call).is_ok()
     {
         component.call = call;
-        match catch_unwind(AssertUnwindSafe(|| body.run(&mut *component))) {
-            Ok(Ok(())) if !component.logger.has_queued() => return fmi2Status_fmi2OK,
-            Ok(Ok(())) => return finish(component, Ok(Ok(fmi2Status_fmi2OK))),
+        match catch_unwind(AssertUnwindSafe(|| body.run_usual(&mut *component))) {
+            Ok(true) if !component.logger.has_queued() => return fmi2Status_fmi2OK,
+            Ok(true) => return delivered(component),
             Err(panic) => return finish(component, Err(panic)),
-            Ok(Err(_)) => {}
+            Ok(false) => {}
         }
     }
-    refused_again(c, call, body)
+    in_full(c, call, body)
+}
+
+/// A successful hot call that queued log messages: they go to the master now.
+#[cold]
+#[inline(never)]
+fn delivered(component: &mut Component) -> fmi2Status {
+    finish(component, Ok(Ok(fmi2Status_fmi2OK)))
 }
 
 /// [`hot_path`] out of line: a call's rarer body, reached by a tail call, so that the usual
@@ -310,10 +327,10 @@ pub fn unless_logging_events(
     hot_path(c, Call::DoStep, plain)
 }
 
-/// The refused (or NULL, or out-of-sequence) call of [`hot_path`], run again to say why.
-#[cold]
+/// The call of [`hot_path`] that its usual case declined (or NULL, or out of sequence), run in
+/// full: it does the rarer case or says why not.
 #[inline(never)]
-fn refused_again(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
+fn in_full(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
     guarded(c, call, |component| {
         body.run(component)?;
         Ok(fmi2Status_fmi2OK)

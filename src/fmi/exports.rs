@@ -11,7 +11,7 @@ use fmi_sys::fmi2::{
 };
 
 use super::component::{
-    Component, HotBody, arrays, arrays_mut, guard, slice, unless_logging_events,
+    Component, HotBody, arrays, arrays_mut, guard, hot_path, slice, unless_logging_events,
 };
 use super::logger::{Callback, Logger, c_string};
 use super::names::{FmiVersion, fmi2_name};
@@ -262,7 +262,17 @@ macro_rules! get_set {
                 null: "vr or value",
                 get: $slave_get,
             };
-            one_or_several(c, $get_call, nvr, one, Arrays { vr, nvr, value })
+            /// The call of several values, out of line.
+            #[inline(never)]
+            fn several(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut $c_type,
+            ) -> fmi2Status {
+                hot_path(c, $get_call, Arrays { vr, nvr, value })
+            }
+            one_or_several(c, $get_call, nvr, one, || several(c, vr, nvr, value))
         }
 
         /// # Safety
@@ -300,7 +310,17 @@ macro_rules! get_set {
                 null: "vr or value",
                 set: $slave_set,
             };
-            one_or_several(c, $set_call, nvr, one, Arrays { vr, nvr, value })
+            /// The call of several values, out of line.
+            #[inline(never)]
+            fn several(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const $c_type,
+            ) -> fmi2Status {
+                hot_path(c, $set_call, Arrays { vr, nvr, value })
+            }
+            one_or_several(c, $set_call, nvr, one, || several(c, vr, nvr, value))
         }
     };
 }
@@ -539,6 +559,11 @@ pub unsafe extern "C" fn fmi2DoStep(
         #[inline(always)]
         fn run(self, component: &mut Component) -> ValveResult<()> {
             component.slave.do_step(self.t, self.h, |_| {})
+        }
+
+        #[inline(always)]
+        fn run_usual(self, component: &mut Component) -> bool {
+            component.slave.usual_step(self.t, self.h)
         }
     }
     #[derive(Clone, Copy)]

@@ -6,7 +6,7 @@
 
 use fmi_sys::fmi2::{fmi2Component, fmi2Status};
 
-use super::component::{Component, HotBody, hot_path, out_of_line};
+use super::component::{Component, HotBody, hot_path};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::Call;
@@ -78,17 +78,19 @@ impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> HotBody
     }
 }
 
-/// `one` when the call has one value reference, else `several` out of line (a tail call).
+/// `one` when the call has one value reference, else `several`: a call of a function that
+/// takes the C arguments as they came (in registers), so that it is a tail call and the
+/// one-value path stores nothing for it.
 #[inline(always)]
 pub fn one_or_several(
     c: fmi2Component,
     call: Call,
     references: usize,
     one: impl HotBody,
-    several: impl HotBody,
+    several: impl FnOnce() -> fmi2Status,
 ) -> fmi2Status {
     if references != 1 {
-        return out_of_line(c, call, several);
+        return several();
     }
     hot_path(c, call, one)
 }

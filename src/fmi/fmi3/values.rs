@@ -8,7 +8,7 @@ use fmi_sys::fmi3::{
     fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3ValueReference,
 };
 
-use crate::fmi::component::{Component, HotBody, arrays, arrays_mut, outside_the_table};
+use crate::fmi::component::{Component, HotBody, arrays, arrays_mut, hot_path, outside_the_table};
 use crate::fmi::one_value::{GetOne, SetOne, one_or_several};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
@@ -75,13 +75,32 @@ macro_rules! get_set {
                 null: "valueReferences or values",
                 get: $slave_get,
             };
-            let several = Arrays {
-                vr: value_references,
-                nvr: n_value_references,
-                value: values,
-                n_values,
-            };
-            one_or_several(instance, $get_call, n_value_references, one, several)
+            /// The call of several values, out of line.
+            #[inline(never)]
+            fn several(
+                instance: fmi3Instance,
+                vr: *const fmi3ValueReference,
+                nvr: usize,
+                value: *mut $c_type,
+                n_values: usize,
+            ) -> fmi3Status {
+                let several = Arrays {
+                    vr,
+                    nvr,
+                    value,
+                    n_values,
+                };
+                hot_path(instance, $get_call, several)
+            }
+            one_or_several(instance, $get_call, n_value_references, one, || {
+                several(
+                    instance,
+                    value_references,
+                    n_value_references,
+                    values,
+                    n_values,
+                )
+            })
         }
 
         /// # Safety
@@ -127,13 +146,32 @@ macro_rules! get_set {
                 null: "valueReferences or values",
                 set: $slave_set,
             };
-            let several = Arrays {
-                vr: value_references,
-                nvr: n_value_references,
-                value: values,
-                n_values,
-            };
-            one_or_several(instance, $set_call, n_value_references, one, several)
+            /// The call of several values, out of line.
+            #[inline(never)]
+            fn several(
+                instance: fmi3Instance,
+                vr: *const fmi3ValueReference,
+                nvr: usize,
+                value: *const $c_type,
+                n_values: usize,
+            ) -> fmi3Status {
+                let several = Arrays {
+                    vr,
+                    nvr,
+                    value,
+                    n_values,
+                };
+                hot_path(instance, $set_call, several)
+            }
+            one_or_several(instance, $set_call, n_value_references, one, || {
+                several(
+                    instance,
+                    value_references,
+                    n_value_references,
+                    values,
+                    n_values,
+                )
+            })
         }
     };
 }

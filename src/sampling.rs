@@ -57,20 +57,20 @@ pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
     SampleCache::default().samples(t, t + h, ts)
 }
 
-/// What the last step or event left for the next one: 1/Ts, the time it sampled up to, the
-/// first sample index after that time and the instants of that index and the one after: the
-/// likely answer for the next step. A cache, not state: every answer is either the one the
-/// same input gave last time or checked against the instants themselves (or computed
-/// afresh), so copies and comparisons of the slave ignore it.
+/// What the last step or event left for the next one: 1/Ts, the first sample index after the
+/// time it sampled up to, and the instants around that index: the likely answer for the next
+/// step. A cache, not state: it depends on nothing but Ts and that index, and every answer is
+/// checked against the instants themselves (or computed afresh), so copies and comparisons of
+/// the slave ignore it.
 #[derive(Clone, Copy, Debug)]
 pub struct SampleCache {
     ts: f64,
     inverse_ts: f64,
-    /// The `to` of the last [`Self::samples`] (NaN before the first: it equals nothing).
-    until: f64,
     next: i64,
-    /// `next as f64 * ts` and `(next + 1) as f64 * ts`, the expressions the general answer
-    /// compares with; [`UNKNOWN`] when `next` is too far out for the quick answer.
+    /// `(next - 1) as f64 * ts`, `next as f64 * ts` and `(next + 1) as f64 * ts`, the
+    /// expressions the general answer compares with; [`UNKNOWN`] when `next` is too far out
+    /// for the quick answer.
+    at_previous: f64,
     at_next: f64,
     at_following: f64,
 }
@@ -92,8 +92,8 @@ impl SampleCache {
         let mut cache = SampleCache {
             ts,
             inverse_ts: 1.0 / ts,
-            until: f64::NAN,
             next: 0,
+            at_previous: UNKNOWN,
             at_next: UNKNOWN,
             at_following: UNKNOWN,
         };
@@ -106,11 +106,11 @@ impl SampleCache {
     fn go_on_from(&mut self, next: i64) {
         self.next = next;
         if (-FAST_COUNT_LIMIT..FAST_COUNT_LIMIT).contains(&next) {
+            self.at_previous = (next - 1) as f64 * self.ts;
             self.at_next = next as f64 * self.ts;
             self.at_following = (next + 1) as f64 * self.ts;
         } else {
             self.at_next = UNKNOWN;
-            self.at_following = UNKNOWN;
         }
     }
 
@@ -130,36 +130,36 @@ impl SampleCache {
         let first = self.last_at_or_before(from)? + 1;
         let last = self.last_at_or_before(to)?;
         let range = first..(last + 1).max(first);
-        self.until = to;
         self.go_on_from(range.end);
         Some(range)
     }
 
-    /// [`Self::samples`] for the usual step: one that starts where the last one ended and
-    /// reaches at most one instant further. `Some` of the index of the instant it holds, if
-    /// any; `None` for any other step (nothing changes then).
-    ///
-    /// Exact: the last step's end `until` had its last instant at index `next - 1`, so (the
-    /// tolerance growing with t) this step's end has it there or later, and the two compares
-    /// with the next two instants are those that settle the general answer.
+    /// [`Self::samples`] for the usual step: one that starts between the last instant the
+    /// last step sampled and the next, and reaches at most one instant further. `Some` of the
+    /// index of the instant it holds, if any; `None` for any other step (nothing changes
+    /// then). Exact: these compares of the step's ends (with their tolerance) with the
+    /// instants are the ones that settle the general answer.
     #[inline(always)]
     pub fn going_on(&mut self, from: f64, to: f64, ts: f64) -> Option<Option<i64>> {
-        if self.ts != ts || from != self.until {
+        let start = from + tolerance(from, ts);
+        // NaN and UNKNOWN fail every compare.
+        let starts_at_next = self.at_previous <= start && start < self.at_next;
+        if self.ts != ts || !starts_at_next {
             return None;
         }
         let limit = to + tolerance(to, ts);
-        let next = self.next;
         if limit < self.at_next {
-            self.until = to;
             return Some(None);
         }
         if limit < self.at_following {
-            self.until = to;
-            // The instant after the next is already known.
-            self.next = next + 1;
-            self.at_next = self.at_following;
-            self.at_following = (next + 2) as f64 * ts;
-            if next + 1 >= FAST_COUNT_LIMIT {
+            let next = self.next;
+            if next + 1 < FAST_COUNT_LIMIT {
+                // The instants around the next index are known but one.
+                self.next = next + 1;
+                self.at_previous = self.at_next;
+                self.at_next = self.at_following;
+                self.at_following = (next + 2) as f64 * ts;
+            } else {
                 self.go_on_from(next + 1);
             }
             return Some(Some(next));
@@ -231,7 +231,16 @@ mod tests {
         let mut cache = SampleCache::default();
         let (mut t, ts) = (0.0, 0.01);
         for k in 0..30_000 {
-            let h = [0.01, 0.01, 0.001, 0.0099999, 0.01 - 1.5e-9, 0.03, 0.005, 0.005][k % 8];
+            let h = [
+                0.01,
+                0.01,
+                0.001,
+                0.0099999,
+                0.01 - 1.5e-9,
+                0.03,
+                0.005,
+                0.005,
+            ][k % 8];
             // Some steps start a rounding error, a tolerance or a jump away from the last end.
             let from = match k % 7 {
                 3 => t + 1e-15,

@@ -422,8 +422,24 @@ impl Slave {
 
     #[inline(always)]
     fn set_real(&mut self, vr: u32, value: f64) -> ValveResult<()> {
+        // An input (OP, set every step) may be set whenever a setter is allowed and takes any
+        // value (a step refuses a non-finite OP): what `real_to_set` finds for it, in one
+        // compare (a test holds the two to the table).
+        if let Some(slot) = self.input_real_slot(vr) {
+            *slot = value;
+            return Ok(());
+        }
         *self.real_to_set(vr, value)? = value;
         Ok(())
+    }
+
+    /// Where each Real input lives.
+    #[inline(always)]
+    fn input_real_slot(&mut self, vr: u32) -> Option<&mut f64> {
+        match vr {
+            vr::OP => Some(&mut self.op),
+            _ => None,
+        }
     }
 
     /// Input derivatives: the first derivative of OP at the current time, which the
@@ -727,6 +743,21 @@ mod tests {
                     VarType::Boolean => false,
                 };
                 assert!(stored, "{} can be set but has no storage", var.name);
+            }
+        }
+    }
+
+    #[test]
+    fn the_real_inputs_are_the_tables_and_set_as_any_other_real_would_be() {
+        for vr in 0..=variables::VARIABLES.len() as u32 + 2 {
+            let input = variables::find(vr, VarType::Real)
+                .is_some_and(|var| var.causality == Causality::Input);
+            let mut slave = initialised(40.0);
+            assert_eq!(slave.input_real_slot(vr).is_some(), input, "vr {vr}");
+            if input {
+                for value in [0.0, -5.0, 1e300, f64::NAN, f64::INFINITY] {
+                    assert!(slave.real_to_set(vr, value).is_ok(), "vr {vr} = {value}");
+                }
             }
         }
     }

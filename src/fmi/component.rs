@@ -286,11 +286,14 @@ pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status 
     if let Some(component) = unsafe { Component::from_raw(c) }
         && component.slave.require(call).is_ok()
     {
-        component.call = call;
+        // The call's name is only for messages, so it is recorded on the ways that write one.
         match catch_unwind(AssertUnwindSafe(|| body.run_usual(&mut *component))) {
             Ok(true) if !component.logger.has_queued() => return fmi2Status_fmi2OK,
-            Ok(true) => return delivered(component),
-            Err(panic) => return finish(component, Err(panic)),
+            Ok(true) => return delivered(component, call),
+            Err(panic) => {
+                component.call = call;
+                return finish(component, Err(panic));
+            }
             Ok(false) => {}
         }
     }
@@ -300,7 +303,8 @@ pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status 
 /// A successful hot call that queued log messages: they go to the master now.
 #[cold]
 #[inline(never)]
-fn delivered(component: &mut Component) -> fmi2Status {
+fn delivered(component: &mut Component, call: Call) -> fmi2Status {
+    component.call = call;
     finish(component, Ok(Ok(fmi2Status_fmi2OK)))
 }
 

@@ -195,8 +195,13 @@ mod tests {
             let op = 50.0 + 20.0 * (k as f64 * 0.05).sin();
             slave.set_reals(&[vr::OP], &[op]).unwrap();
             reference.set_reals(&[vr::OP], &[op]).unwrap();
-            // Half a period at a time, then whole ones: zero or one sample a step.
+            // Half a period at a time, added up; then whole ones at t = 2.51 + k·h, as masters
+            // that do not add up their steps have it: zero or one sample a step, and a start
+            // a rounding error away from the last end.
             let h = if k < 500 { 0.005 } else { 0.01 };
+            if k >= 500 {
+                t = 2.51 + (k - 500) as f64 * h;
+            }
             assert!(slave.usual_step(t, h), "step {k} at {t} declined");
             reference.do_step(t, h, |_| {}).unwrap();
             assert_eq!(seen(&slave), seen(&reference), "step {k}");

@@ -35,10 +35,12 @@ pub unsafe extern "C" fn fmi3DoStep(
         early_return: *mut fmi3Boolean,
         last_successful_time: *mut fmi3Float64,
     }
-    impl<const LOGGED: bool> HotBody for Step<LOGGED> {
+    /// The out-arguments, as the master passes them (NULL or writable).
+    type Outputs<'a> = (&'a mut bool, &'a mut bool, &'a mut bool, &'a mut f64);
+    impl<const LOGGED: bool> Step<LOGGED> {
+        /// The out-arguments, checked before the step, so that a refusal changes nothing.
         #[inline(always)]
-        fn run(self, component: &mut Component) -> ValveResult<()> {
-            // Checked before the step, so that a refusal changes nothing.
+        fn outputs<'a>(self) -> Option<Outputs<'a>> {
             // SAFETY: NULL or writable, as the master passes them.
             let (Some(event), Some(terminate), Some(early), Some(last)) = (unsafe {
                 (
@@ -48,6 +50,23 @@ pub unsafe extern "C" fn fmi3DoStep(
                     self.last_successful_time.as_mut(),
                 )
             }) else {
+                return None;
+            };
+            Some((event, terminate, early, last))
+        }
+    }
+    /// A step done: no event, no early return, and the time it reached.
+    #[inline(always)]
+    fn report((event, terminate, early, last): Outputs<'_>, time: f64) {
+        *event = false;
+        *terminate = false;
+        *early = false;
+        *last = time;
+    }
+    impl<const LOGGED: bool> HotBody for Step<LOGGED> {
+        #[inline(always)]
+        fn run(self, component: &mut Component) -> ValveResult<()> {
+            let Some(outputs) = self.outputs() else {
                 return Err(Refusal::NullArgument {
                     what: "eventHandlingNeeded, terminateSimulation, earlyReturn or \
                            lastSuccessfulTime",
@@ -61,11 +80,23 @@ pub unsafe extern "C" fn fmi3DoStep(
             } else {
                 component.slave.do_step(self.t, self.h, |_| {})?;
             }
-            *event = false;
-            *terminate = false;
-            *early = false;
-            *last = component.slave.time();
+            report(outputs, component.slave.time());
             Ok(())
+        }
+
+        #[inline(always)]
+        fn run_usual(self, component: &mut Component) -> bool {
+            if LOGGED {
+                return self.run(component).is_ok();
+            }
+            let Some(outputs) = self.outputs() else {
+                return false;
+            };
+            if !component.slave.usual_step(self.t, self.h) {
+                return false;
+            }
+            report(outputs, component.slave.time());
+            true
         }
     }
     let plain = Step::<false> {

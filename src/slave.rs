@@ -646,10 +646,12 @@ impl Slave {
         if !on_time {
             return Err(Refusal::OffTime { t, time: self.time });
         }
-        // t is finite now (it matches the FMU's time), so one test of the end covers an
-        // infinite h and an end that overflows. Without a stop time nothing else bounds the
-        // end: an infinite time would make every later communication point match.
-        if !finite(t + h) {
+        // t is finite now (it matches the FMU's time) and h > 0, so t + h > -inf and one
+        // compare of the end covers an infinite h and an end that overflows. Without a stop
+        // time nothing else bounds the end: an infinite time would make every later
+        // communication point match.
+        let bounded = t + h < f64::INFINITY; // false for NaN too
+        if !bounded {
             return Err(if finite(h) {
                 Refusal::StepEndNotFinite { t, h }
             } else {

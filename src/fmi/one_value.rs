@@ -1,8 +1,8 @@
 //! Get and set calls of one value, the call masters make every step, on a body of their own:
 //! the same checks and the same slave accessor as any other count, but with the several-values
-//! path out of line and reached by a tail call, so that the one-value call keeps to a small
-//! frame with no saved registers (measured with callgrind: fmi2SetReal 72 -> 55 instructions,
-//! fmi2GetReal 44 -> 37).
+//! path out of line, called with the C arguments as they came, so that the one-value call keeps
+//! to a small frame with no saved registers (measured with callgrind: fmi2SetReal 72 -> 55
+//! instructions, fmi2GetReal 44 -> 37; with its arguments in registers 55 -> 52 and 37 -> 34).
 
 use fmi_sys::fmi2::{fmi2Component, fmi2Status};
 

@@ -586,6 +586,25 @@ impl Slave {
         })
     }
 
+    /// The Real masters read every step, MV, for the hot path (`None` for any other
+    /// reference): what [`Self::get_reals`] reads for it, once the call is allowed.
+    #[inline(always)]
+    pub fn usual_real(&self, vr: u32) -> Option<f64> {
+        (vr == vr::MV).then(|| self.output().mv)
+    }
+
+    /// The Boolean masters read every step, stuck, as [`Self::usual_real`].
+    #[inline(always)]
+    pub fn usual_boolean(&self, vr: u32) -> Option<bool> {
+        (vr == vr::STUCK).then(|| self.output().stuck)
+    }
+
+    /// No usual read: every read of the type goes the full way.
+    #[inline(always)]
+    pub fn no_usual<T>(&self, _vr: u32) -> Option<T> {
+        None
+    }
+
     pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> ValveResult<()> {
         self.require(Call::GetInteger)?;
         Self::get(vrs, values, VarType::Integer, |vr| self.integer(vr))
@@ -762,6 +781,37 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_usual_reads_are_what_the_full_reads_give() {
+        // The states a get is allowed in (the hot path asks the usual read only then).
+        let mut initialising = Slave::new();
+        initialising.setup_experiment(0.0, None).unwrap();
+        initialising.enter_initialization_mode().unwrap();
+        let mut slaves = vec![initialising, initialised(40.0), initialised(120.0)];
+        let mut moved = initialised(40.0);
+        moved.set_reals(&[vr::OP], &[90.0]).unwrap();
+        moved.do_step(0.0, 0.01, |_| {}).unwrap();
+        slaves.push(moved);
+        let mut usual = 0;
+        for slave in &slaves {
+            for vr in 0..=variables::VARIABLES.len() as u32 + 2 {
+                let mut real = [f64::NAN];
+                if let Some(value) = slave.usual_real(vr) {
+                    usual += 1;
+                    slave.get_reals(&[vr], &mut real).unwrap();
+                    assert_eq!(value.to_bits(), real[0].to_bits(), "vr {vr}");
+                }
+                let mut boolean = [false];
+                if let Some(value) = slave.usual_boolean(vr) {
+                    usual += 1;
+                    slave.get_booleans(&[vr], &mut boolean).unwrap();
+                    assert_eq!(value, boolean[0], "vr {vr}");
+                }
+            }
+        }
+        assert_eq!(usual, 2 * slaves.len(), "MV and stuck, in every slave");
     }
 
     #[test]

@@ -226,7 +226,7 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 /// arrays themselves (no copy, no allocation: masters make these calls every step).
 macro_rules! get_set {
     ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
-     $slave_get:path, $slave_set:path) => {
+     $slave_get:path, $slave_set:path, $usual_get:expr) => {
         /// # Safety
         /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
         #[unsafe(no_mangle)]
@@ -261,6 +261,7 @@ macro_rules! get_set {
                 values: 1,
                 null: "vr or value",
                 get: $slave_get,
+                usual: $usual_get,
             };
             /// The call of several values, out of line.
             #[inline(never)]
@@ -332,7 +333,8 @@ get_set!(
     Call::GetReal,
     Call::SetReal,
     Slave::get_reals,
-    Slave::set_reals
+    Slave::set_reals,
+    Slave::usual_real
 );
 get_set!(
     fmi2GetInteger,
@@ -341,7 +343,8 @@ get_set!(
     Call::GetInteger,
     Call::SetInteger,
     Slave::get_integers,
-    Slave::set_integers
+    Slave::set_integers,
+    Slave::no_usual
 );
 get_set!(
     fmi2GetBoolean,
@@ -350,7 +353,8 @@ get_set!(
     Call::GetBoolean,
     Call::SetBoolean,
     get_c_booleans,
-    set_c_booleans
+    set_c_booleans,
+    |slave: &Slave, vr| slave.usual_boolean(vr).map(c_int::from)
 );
 
 /// fmi2Boolean is a C int; the slave speaks `bool`. Outputs are written only on success.

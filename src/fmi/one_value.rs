@@ -13,16 +13,42 @@ use crate::state_machine::Call;
 
 /// A getter of one value: `vr` and `value` point to one element each (checked for NULL);
 /// `values` is the count the master gave for `value` (FMI 3.0 passes it; FMI 2.0's is 1).
+/// `usual` reads the outputs masters read every step, or `None` for any other reference,
+/// which `get` then reads out of line.
 #[derive(Clone, Copy)]
-pub struct GetOne<T: Copy, F: Copy> {
+pub struct GetOne<T: Copy, F: Copy, U: Copy> {
     pub vr: *const u32,
     pub value: *mut T,
     pub values: usize,
     pub null: &'static str,
     pub get: F,
+    pub usual: U,
 }
 
-impl<T: Copy, F: Copy + Fn(&Slave, &[u32], &mut [T]) -> ValveResult<()>> HotBody for GetOne<T, F> {
+impl<T, F, U> HotBody for GetOne<T, F, U>
+where
+    T: Copy,
+    F: Copy + Fn(&Slave, &[u32], &mut [T]) -> ValveResult<()>,
+    U: Copy + Fn(&Slave, u32) -> Option<T>,
+{
+    /// The usual output with one compare of its reference: the full read's match is a jump
+    /// table, which the compiler folds any compare put before it into (measured: 33 -> 27
+    /// instructions for fmi2GetReal of MV).
+    #[inline(always)]
+    fn run_usual(self, component: &mut Component) -> bool {
+        if self.values != 1 || self.vr.is_null() || self.value.is_null() {
+            return false;
+        }
+        // SAFETY: non-null, and the master passes arrays of one element.
+        let vr = unsafe { *self.vr };
+        let Some(value) = (self.usual)(&component.slave, vr) else {
+            return false;
+        };
+        // SAFETY: non-null and writable, as the master passes it.
+        unsafe { *self.value = value };
+        true
+    }
+
     #[inline(always)]
     fn run(self, component: &mut Component) -> ValveResult<()> {
         if self.values != 1 {

@@ -31,7 +31,7 @@ fn set_float64s(slave: &mut Slave, vrs: &[u32], values: &[f64]) -> ValveResult<(
 /// Generates a typed FMI 3.0 get and set pair on the core's accessors, on the hot path.
 macro_rules! get_set {
     ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
-     $slave_get:path, $slave_set:path) => {
+     $slave_get:path, $slave_set:path, $usual_get:expr) => {
         /// # Safety
         /// Arrays of `n_value_references` and `n_values` elements, or NULL when empty.
         #[unsafe(no_mangle)]
@@ -74,6 +74,7 @@ macro_rules! get_set {
                 values: n_values,
                 null: "valueReferences or values",
                 get: $slave_get,
+                usual: $usual_get,
             };
             /// The call of several values, out of line.
             #[inline(never)]
@@ -183,7 +184,8 @@ get_set!(
     Call::GetReal,
     Call::SetReal,
     Slave::get_reals_and_time,
-    set_float64s
+    set_float64s,
+    Slave::usual_real
 );
 get_set!(
     fmi3GetInt32,
@@ -192,7 +194,8 @@ get_set!(
     Call::GetInteger,
     Call::SetInteger,
     Slave::get_integers,
-    Slave::set_integers
+    Slave::set_integers,
+    Slave::no_usual
 );
 get_set!(
     fmi3GetBoolean,
@@ -201,7 +204,8 @@ get_set!(
     Call::GetBoolean,
     Call::SetBoolean,
     Slave::get_booleans,
-    Slave::set_booleans
+    Slave::set_booleans,
+    Slave::usual_boolean
 );
 
 /// A get or set of a type without variables: an empty request succeeds; otherwise the first

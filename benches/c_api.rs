@@ -47,6 +47,9 @@ fn fmu3_loop<'a>(
     ts: f64,
 ) -> (fmi3::Instance3<'a>, Sample3Loop) {
     let valve = fmi3::Instance3::running(fmu, fmi3::Kind::CoSimulation, 4.0, 3.0, ts, 1, 50.0);
+    // Logging off, as the FMI 2.0 instances are (the helper instantiates with it on).
+    // SAFETY: a live instance; no categories.
+    unsafe { fmu.fmi3SetDebugLogging(valve.c, false, 0, std::ptr::null()) };
     // SAFETY: the FMU's library exports the FMI 3.0 functions; `valve.c` is its instance.
     let sample_loop = unsafe {
         Sample3Loop::new(

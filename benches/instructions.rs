@@ -54,6 +54,9 @@ fn main() {
                 1,
                 50.0,
             );
+            // Logging off, as the FMI 2.0 instances are (the helper instantiates with it on).
+            // SAFETY: a live instance; no categories.
+            unsafe { fmu3.fmi3SetDebugLogging(valve.c, false, 0, std::ptr::null()) };
             // The instance lives as long as the run: the process ends after the loop.
             let instance = valve.c;
             std::mem::forget(valve);

@@ -238,10 +238,11 @@ pub trait HotBody: Copy {
 
     /// The usual case of the call, on the hot path: true when done as [`Self::run`] would
     /// have done it; false when it declines, having changed nothing, and `run` must be asked.
-    /// By default `run` itself, its refusal dropped (it is said again by `run`, out of line).
+    /// It is given the valve alone, so nothing it does can log (and nothing is left to
+    /// deliver after it). By default it declines.
     #[inline(always)]
-    fn run_usual(self, component: &mut Component) -> bool {
-        self.run(component).is_ok()
+    fn run_usual(self, _slave: &mut Slave) -> bool {
+        false
     }
 }
 
@@ -287,9 +288,9 @@ pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status 
         && component.slave.require(call).is_ok()
     {
         // The call's name is only for messages, so it is recorded on the ways that write one.
-        match catch_unwind(AssertUnwindSafe(|| body.run_usual(&mut *component))) {
-            Ok(true) if !component.logger.has_queued() => return fmi2Status_fmi2OK,
-            Ok(true) => return delivered(component, call),
+        // The usual case has the valve alone: it cannot have queued a message to deliver.
+        match catch_unwind(AssertUnwindSafe(|| body.run_usual(&mut component.slave))) {
+            Ok(true) => return fmi2Status_fmi2OK,
             Err(panic) => {
                 component.call = call;
                 return finish(component, Err(panic));
@@ -300,23 +301,9 @@ pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status 
     in_full(c, call, body)
 }
 
-/// A successful hot call that queued log messages: they go to the master now.
-#[cold]
-#[inline(never)]
-fn delivered(component: &mut Component, call: Call) -> fmi2Status {
-    component.call = call;
-    finish(component, Ok(Ok(fmi2Status_fmi2OK)))
-}
-
-/// [`hot_path`] out of line: a call's rarer body, reached by a tail call, so that the usual
-/// body's function keeps to a small frame (no registers to save for a call it makes).
-#[inline(never)]
-pub fn out_of_line(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
-    hot_path(c, call, body)
-}
-
-/// A step: `plain` on the hot path, or `logged` out of line when the instance logs step
-/// events (the logging body calls a formatter per event; the plain one calls nothing).
+/// A step: `plain` on the hot path, or `logged` in full, out of line, when the instance logs
+/// step events (the logging body calls a formatter per event and needs the logger; the plain
+/// one calls nothing).
 #[inline(always)]
 pub fn unless_logging_events(
     c: fmi2Component,
@@ -326,7 +313,7 @@ pub fn unless_logging_events(
     // SAFETY: an fmi2Component from the master is NULL or one this FMU returned, and no call
     // holds it now.
     if unsafe { Component::peek(c) }.is_some_and(|component| component.logger.events_enabled()) {
-        return out_of_line(c, Call::DoStep, logged);
+        return in_full(c, Call::DoStep, logged);
     }
     hot_path(c, Call::DoStep, plain)
 }

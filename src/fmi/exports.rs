@@ -245,6 +245,18 @@ macro_rules! get_set {
             impl HotBody for Arrays {
                 #[inline(always)]
                 fn run(self, component: &mut Component) -> ValveResult<()> {
+                    self.on(&mut component.slave)
+                }
+
+                #[inline(always)]
+                fn run_usual(self, slave: &mut Slave) -> bool {
+                    self.on(slave).is_ok()
+                }
+            }
+            impl Arrays {
+                /// The call, on the valve.
+                #[inline(always)]
+                fn on(self, slave: &mut Slave) -> ValveResult<()> {
                     // SAFETY: the master passes arrays of nvr elements.
                     let Some((vrs, out)) = (unsafe { arrays_mut(self.vr, self.value, self.nvr) })
                     else {
@@ -252,7 +264,7 @@ macro_rules! get_set {
                             what: "vr or value",
                         });
                     };
-                    $slave_get(&component.slave, vrs, out)
+                    $slave_get(slave, vrs, out)
                 }
             }
             let one = GetOne {
@@ -294,6 +306,18 @@ macro_rules! get_set {
             impl HotBody for Arrays {
                 #[inline(always)]
                 fn run(self, component: &mut Component) -> ValveResult<()> {
+                    self.on(&mut component.slave)
+                }
+
+                #[inline(always)]
+                fn run_usual(self, slave: &mut Slave) -> bool {
+                    self.on(slave).is_ok()
+                }
+            }
+            impl Arrays {
+                /// The call, on the valve.
+                #[inline(always)]
+                fn on(self, slave: &mut Slave) -> ValveResult<()> {
                     // SAFETY: the master passes arrays of nvr elements.
                     let Some((vrs, input)) = (unsafe { arrays(self.vr, self.value, self.nvr) })
                     else {
@@ -301,7 +325,7 @@ macro_rules! get_set {
                             what: "vr or value",
                         });
                     };
-                    $slave_set(&mut component.slave, vrs, input)
+                    $slave_set(slave, vrs, input)
                 }
             }
             let one = SetOne {
@@ -566,10 +590,11 @@ pub unsafe extern "C" fn fmi2DoStep(
         }
 
         #[inline(always)]
-        fn run_usual(self, component: &mut Component) -> bool {
-            component.slave.usual_step(self.t, self.h)
+        fn run_usual(self, slave: &mut Slave) -> bool {
+            slave.usual_step(self.t, self.h)
         }
     }
+    /// The step that logs its events: no usual case (it needs the logger), so always in full.
     #[derive(Clone, Copy)]
     struct LoggedStep(Step);
     impl HotBody for LoggedStep {

@@ -35,13 +35,13 @@ where
     /// table, which the compiler folds any compare put before it into (measured: 33 -> 27
     /// instructions for fmi2GetReal of MV).
     #[inline(always)]
-    fn run_usual(self, component: &mut Component) -> bool {
+    fn run_usual(self, slave: &mut Slave) -> bool {
         if self.values != 1 || self.vr.is_null() || self.value.is_null() {
             return false;
         }
         // SAFETY: non-null, and the master passes arrays of one element.
         let vr = unsafe { *self.vr };
-        let Some(value) = (self.usual)(&component.slave, vr) else {
+        let Some(value) = (self.usual)(slave, vr) else {
             return false;
         };
         // SAFETY: non-null and writable, as the master passes it.
@@ -84,6 +84,19 @@ pub struct SetOne<T: Copy, F: Copy> {
 impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> HotBody for SetOne<T, F> {
     #[inline(always)]
     fn run(self, component: &mut Component) -> ValveResult<()> {
+        self.on(&mut component.slave)
+    }
+
+    #[inline(always)]
+    fn run_usual(self, slave: &mut Slave) -> bool {
+        self.on(slave).is_ok()
+    }
+}
+
+impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> SetOne<T, F> {
+    /// The set, on the valve.
+    #[inline(always)]
+    fn on(self, slave: &mut Slave) -> ValveResult<()> {
         if self.values != 1 {
             return Err(Refusal::ValueCount {
                 vrs: 1,
@@ -100,7 +113,7 @@ impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> HotBody
                 std::slice::from_raw_parts(self.value, 1),
             )
         };
-        (self.set)(&mut component.slave, vrs, input)
+        (self.set)(slave, vrs, input)
     }
 }
 

@@ -10,6 +10,7 @@ use fmi_sys::fmi3::{
 use crate::fmi::component::{Component, HotBody, unless_logging_events, unsupported_call};
 use crate::fmi::exports::log_step_event;
 use crate::refusal::{Refusal, ValveResult};
+use crate::slave::Slave;
 
 /// # Safety
 /// `instance` is NULL or an instance of this FMU; the out-pointers are writable.
@@ -84,18 +85,19 @@ pub unsafe extern "C" fn fmi3DoStep(
             Ok(())
         }
 
+        /// The logged step has no usual case (it needs the logger): it declines.
         #[inline(always)]
-        fn run_usual(self, component: &mut Component) -> bool {
+        fn run_usual(self, slave: &mut Slave) -> bool {
             if LOGGED {
-                return self.run(component).is_ok();
+                return false;
             }
             let Some(outputs) = self.outputs() else {
                 return false;
             };
-            if !component.slave.usual_step(self.t, self.h) {
+            if !slave.usual_step(self.t, self.h) {
                 return false;
             }
-            report(outputs, component.slave.time());
+            report(outputs, slave.time());
             true
         }
     }

@@ -52,6 +52,18 @@ macro_rules! get_set {
             impl HotBody for Arrays {
                 #[inline(always)]
                 fn run(self, component: &mut Component) -> ValveResult<()> {
+                    self.on(&mut component.slave)
+                }
+
+                #[inline(always)]
+                fn run_usual(self, slave: &mut Slave) -> bool {
+                    self.on(slave).is_ok()
+                }
+            }
+            impl Arrays {
+                /// The call, on the valve.
+                #[inline(always)]
+                fn on(self, slave: &mut Slave) -> ValveResult<()> {
                     if self.n_values != self.nvr {
                         return Err(Refusal::ValueCount {
                             vrs: self.nvr,
@@ -65,7 +77,7 @@ macro_rules! get_set {
                             what: "valueReferences or values",
                         });
                     };
-                    $slave_get(&component.slave, vrs, out)
+                    $slave_get(slave, vrs, out)
                 }
             }
             let one = GetOne {
@@ -124,6 +136,18 @@ macro_rules! get_set {
             impl HotBody for Arrays {
                 #[inline(always)]
                 fn run(self, component: &mut Component) -> ValveResult<()> {
+                    self.on(&mut component.slave)
+                }
+
+                #[inline(always)]
+                fn run_usual(self, slave: &mut Slave) -> bool {
+                    self.on(slave).is_ok()
+                }
+            }
+            impl Arrays {
+                /// The call, on the valve.
+                #[inline(always)]
+                fn on(self, slave: &mut Slave) -> ValveResult<()> {
                     if self.n_values != self.nvr {
                         return Err(Refusal::ValueCount {
                             vrs: self.nvr,
@@ -137,7 +161,7 @@ macro_rules! get_set {
                             what: "valueReferences or values",
                         });
                     };
-                    $slave_set(&mut component.slave, vrs, input)
+                    $slave_set(slave, vrs, input)
                 }
             }
             let one = SetOne {

@@ -246,6 +246,24 @@ pub trait HotBody: Copy {
     }
 }
 
+/// A hot body that needs the valve alone (get, set): its usual case is the call itself, its
+/// refusal dropped (`run` says it again, out of line).
+pub trait OnSlave: Copy {
+    fn on(self, slave: &mut Slave) -> ValveResult<()>;
+}
+
+impl<B: OnSlave> HotBody for B {
+    #[inline(always)]
+    fn run(self, component: &mut Component) -> ValveResult<()> {
+        self.on(&mut component.slave)
+    }
+
+    #[inline(always)]
+    fn run_usual(self, slave: &mut Slave) -> bool {
+        self.on(slave).is_ok()
+    }
+}
+
 /// An FMI 3.0 function that has no place in the core's call table (the types the valve has no
 /// variables of; the features it does not have: clocks, configuration mode, scheduled
 /// execution): the instance is checked, `body` runs under the panic guard, and its refusal is

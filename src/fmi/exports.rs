@@ -11,7 +11,7 @@ use fmi_sys::fmi2::{
 };
 
 use super::component::{
-    Component, HotBody, arrays, arrays_mut, guard, hot_path, slice, unless_logging_events,
+    Component, HotBody, OnSlave, arrays, arrays_mut, guard, hot_path, slice, unless_logging_events,
 };
 use super::logger::{Callback, Logger, c_string};
 use super::names::{FmiVersion, fmi2_name};
@@ -242,19 +242,7 @@ macro_rules! get_set {
                 nvr: usize,
                 value: *mut $c_type,
             }
-            impl HotBody for Arrays {
-                #[inline(always)]
-                fn run(self, component: &mut Component) -> ValveResult<()> {
-                    self.on(&mut component.slave)
-                }
-
-                #[inline(always)]
-                fn run_usual(self, slave: &mut Slave) -> bool {
-                    self.on(slave).is_ok()
-                }
-            }
-            impl Arrays {
-                /// The call, on the valve.
+            impl OnSlave for Arrays {
                 #[inline(always)]
                 fn on(self, slave: &mut Slave) -> ValveResult<()> {
                     // SAFETY: the master passes arrays of nvr elements.
@@ -303,19 +291,7 @@ macro_rules! get_set {
                 nvr: usize,
                 value: *const $c_type,
             }
-            impl HotBody for Arrays {
-                #[inline(always)]
-                fn run(self, component: &mut Component) -> ValveResult<()> {
-                    self.on(&mut component.slave)
-                }
-
-                #[inline(always)]
-                fn run_usual(self, slave: &mut Slave) -> bool {
-                    self.on(slave).is_ok()
-                }
-            }
-            impl Arrays {
-                /// The call, on the valve.
+            impl OnSlave for Arrays {
                 #[inline(always)]
                 fn on(self, slave: &mut Slave) -> ValveResult<()> {
                     // SAFETY: the master passes arrays of nvr elements.

@@ -6,7 +6,7 @@
 
 use fmi_sys::fmi2::{fmi2Component, fmi2Status};
 
-use super::component::{Component, HotBody, hot_path};
+use super::component::{Component, HotBody, OnSlave, hot_path};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::Call;
@@ -81,20 +81,7 @@ pub struct SetOne<T: Copy, F: Copy> {
     pub set: F,
 }
 
-impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> HotBody for SetOne<T, F> {
-    #[inline(always)]
-    fn run(self, component: &mut Component) -> ValveResult<()> {
-        self.on(&mut component.slave)
-    }
-
-    #[inline(always)]
-    fn run_usual(self, slave: &mut Slave) -> bool {
-        self.on(slave).is_ok()
-    }
-}
-
-impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> SetOne<T, F> {
-    /// The set, on the valve.
+impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> OnSlave for SetOne<T, F> {
     #[inline(always)]
     fn on(self, slave: &mut Slave) -> ValveResult<()> {
         if self.values != 1 {

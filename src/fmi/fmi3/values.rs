@@ -8,7 +8,7 @@ use fmi_sys::fmi3::{
     fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3ValueReference,
 };
 
-use crate::fmi::component::{Component, HotBody, arrays, arrays_mut, hot_path, outside_the_table};
+use crate::fmi::component::{OnSlave, arrays, arrays_mut, hot_path, outside_the_table};
 use crate::fmi::one_value::{GetOne, SetOne, one_or_several};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
@@ -49,19 +49,7 @@ macro_rules! get_set {
                 value: *mut $c_type,
                 n_values: usize,
             }
-            impl HotBody for Arrays {
-                #[inline(always)]
-                fn run(self, component: &mut Component) -> ValveResult<()> {
-                    self.on(&mut component.slave)
-                }
-
-                #[inline(always)]
-                fn run_usual(self, slave: &mut Slave) -> bool {
-                    self.on(slave).is_ok()
-                }
-            }
-            impl Arrays {
-                /// The call, on the valve.
+            impl OnSlave for Arrays {
                 #[inline(always)]
                 fn on(self, slave: &mut Slave) -> ValveResult<()> {
                     if self.n_values != self.nvr {
@@ -133,19 +121,7 @@ macro_rules! get_set {
                 value: *const $c_type,
                 n_values: usize,
             }
-            impl HotBody for Arrays {
-                #[inline(always)]
-                fn run(self, component: &mut Component) -> ValveResult<()> {
-                    self.on(&mut component.slave)
-                }
-
-                #[inline(always)]
-                fn run_usual(self, slave: &mut Slave) -> bool {
-                    self.on(slave).is_ok()
-                }
-            }
-            impl Arrays {
-                /// The call, on the valve.
+            impl OnSlave for Arrays {
                 #[inline(always)]
                 fn on(self, slave: &mut Slave) -> ValveResult<()> {
                     if self.n_values != self.nvr {

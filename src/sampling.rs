@@ -127,8 +127,9 @@ impl SampleCache {
         if self.ts != ts {
             *self = SampleCache::for_period(ts);
         }
-        let first = self.last_at_or_before(from)? + 1;
-        let last = self.last_at_or_before(to)?;
+        // Any other step (a jump, several instants, another Ts) is counted afresh.
+        let first = last_at_or_before(from, ts, self.inverse_ts)? + 1;
+        let last = last_at_or_before(to, ts, self.inverse_ts)?;
         let range = first..(last + 1).max(first);
         self.go_on_from(range.end);
         Some(range)
@@ -165,27 +166,6 @@ impl SampleCache {
             return Some(Some(next));
         }
         None
-    }
-
-    /// [`last_at_or_before`], trying first the answers a step that goes on from the last one
-    /// expects (the next index, or the one before): exactly the comparisons that settle the
-    /// general answer, so the result is the same; a multiply and two compares instead of a
-    /// division's worth of work.
-    #[inline(always)]
-    fn last_at_or_before(&self, t: f64) -> Option<i64> {
-        let (n, ts) = (self.next, self.ts);
-        if (-FAST_COUNT_LIMIT..FAST_COUNT_LIMIT).contains(&n) {
-            let limit = t + tolerance(t, ts);
-            let at = n as f64 * ts;
-            if limit < at {
-                if (n - 1) as f64 * ts <= limit {
-                    return Some(n - 1);
-                }
-            } else if limit < (n + 1) as f64 * ts {
-                return Some(n);
-            }
-        }
-        last_at_or_before(t, ts, self.inverse_ts)
     }
 
     /// The first instant after the time the last [`Self::samples`] ended at (Model Exchange's

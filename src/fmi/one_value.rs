@@ -71,7 +71,8 @@ where
     }
 }
 
-/// A setter of one value, as [`GetOne`].
+/// A setter of one value, as [`GetOne`]. Its checks are [`GetOne`]'s written out again: a
+/// shared helper measured an instruction more on fmi2SetReal (two on fmi3GetFloat64's path).
 #[derive(Clone, Copy)]
 pub struct SetOne<T: Copy, F: Copy> {
     pub vr: *const u32,

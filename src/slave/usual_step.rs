@@ -16,10 +16,11 @@ impl Slave {
         if self.check_step(t, h).is_err() {
             return false;
         }
-        // The step's one sample (its time and OP), if it has one.
+        // The step's one sample (its time and OP), if it has one. Ts = 0 apart: through
+        // `Instants::at` the compiler computes both of its cases (measured: 11 instructions).
         let sample = if self.ts > 0.0 {
             match self.samples.going_on(t, t + h, self.ts) {
-                Some(instant) => instant.map(|n| self.instants(t, 0..0).at(n)),
+                Some(instant) => instant.map(|n| self.instants(t, n..n + 1).at(n)),
                 None => return false,
             }
         } else {

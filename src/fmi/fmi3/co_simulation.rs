@@ -10,7 +10,7 @@ use fmi_sys::fmi3::{
 use crate::fmi::component::{Component, HotBody, unless_logging_events, unsupported_call};
 use crate::fmi::exports::log_step_event;
 use crate::refusal::{Refusal, ValveResult};
-use crate::slave::Slave;
+use crate::slave::{Slave, StepEvent};
 
 /// # Safety
 /// `instance` is NULL or an instance of this FMU; the out-pointers are writable.
@@ -25,10 +25,8 @@ pub unsafe extern "C" fn fmi3DoStep(
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
-    /// LOGGED: the instance logs step events (a formatter per event, out of line); the
-    /// other step calls nothing per sample.
     #[derive(Clone, Copy)]
-    struct Step<const LOGGED: bool> {
+    struct Step {
         t: f64,
         h: f64,
         event_handling_needed: *mut fmi3Boolean,
@@ -38,7 +36,7 @@ pub unsafe extern "C" fn fmi3DoStep(
     }
     /// The out-arguments, as the master passes them (NULL or writable).
     type Outputs<'a> = (&'a mut bool, &'a mut bool, &'a mut bool, &'a mut f64);
-    impl<const LOGGED: bool> Step<LOGGED> {
+    impl Step {
         /// The out-arguments, checked before the step, so that a refusal changes nothing.
         #[inline(always)]
         fn outputs<'a>(self) -> Option<Outputs<'a>> {
@@ -55,6 +53,20 @@ pub unsafe extern "C" fn fmi3DoStep(
             };
             Some((event, terminate, early, last))
         }
+
+        /// The step in full, `on_event` hearing of its events.
+        #[inline(always)]
+        fn run_with(self, slave: &mut Slave, on_event: impl FnMut(StepEvent)) -> ValveResult<()> {
+            let Some(outputs) = self.outputs() else {
+                return Err(Refusal::NullArgument {
+                    what: "eventHandlingNeeded, terminateSimulation, earlyReturn or \
+                           lastSuccessfulTime",
+                });
+            };
+            slave.do_step(self.t, self.h, on_event)?;
+            report(outputs, slave.time());
+            Ok(())
+        }
     }
     /// A step done: no event, no early return, and the time it reached.
     #[inline(always)]
@@ -64,33 +76,15 @@ pub unsafe extern "C" fn fmi3DoStep(
         *early = false;
         *last = time;
     }
-    impl<const LOGGED: bool> HotBody for Step<LOGGED> {
+    impl HotBody for Step {
+        /// The step without event logging: it calls nothing per sample.
         #[inline(always)]
         fn run(self, component: &mut Component) -> ValveResult<()> {
-            let Some(outputs) = self.outputs() else {
-                return Err(Refusal::NullArgument {
-                    what: "eventHandlingNeeded, terminateSimulation, earlyReturn or \
-                           lastSuccessfulTime",
-                });
-            };
-            if LOGGED {
-                let logger = &component.logger;
-                component
-                    .slave
-                    .do_step(self.t, self.h, |e| log_step_event(logger, e))?;
-            } else {
-                component.slave.do_step(self.t, self.h, |_| {})?;
-            }
-            report(outputs, component.slave.time());
-            Ok(())
+            self.run_with(&mut component.slave, |_| {})
         }
 
-        /// The logged step has no usual case (it needs the logger): it declines.
         #[inline(always)]
         fn run_usual(self, slave: &mut Slave) -> bool {
-            if LOGGED {
-                return false;
-            }
             let Some(outputs) = self.outputs() else {
                 return false;
             };
@@ -101,7 +95,18 @@ pub unsafe extern "C" fn fmi3DoStep(
             true
         }
     }
-    let plain = Step::<false> {
+    /// The step that logs its events: no usual case (it needs the logger), so always in full.
+    #[derive(Clone, Copy)]
+    struct LoggedStep(Step);
+    impl HotBody for LoggedStep {
+        #[inline(always)]
+        fn run(self, component: &mut Component) -> ValveResult<()> {
+            let logger = &component.logger;
+            self.0
+                .run_with(&mut component.slave, |event| log_step_event(logger, event))
+        }
+    }
+    let step = Step {
         t: current_communication_point,
         h: communication_step_size,
         event_handling_needed,
@@ -109,15 +114,7 @@ pub unsafe extern "C" fn fmi3DoStep(
         early_return,
         last_successful_time,
     };
-    let logged = Step::<true> {
-        t: plain.t,
-        h: plain.h,
-        event_handling_needed,
-        terminate_simulation,
-        early_return,
-        last_successful_time,
-    };
-    unless_logging_events(instance, plain, logged)
+    unless_logging_events(instance, step, LoggedStep(step))
 }
 
 /// Step Mode is entered from Co-Simulation Event Mode, which this FMU does not have (after

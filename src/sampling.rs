@@ -8,11 +8,22 @@ use std::ops::Range;
 /// small part of Ts (a master's t drifts by rounding as it adds up its steps).
 #[inline(always)]
 fn tolerance(t: f64, ts: f64) -> f64 {
+    tolerance_within(t, tolerance_of_period(ts))
+}
+
+/// The part of Ts that [`tolerance`] never exceeds.
+#[inline(always)]
+fn tolerance_of_period(ts: f64) -> f64 {
+    1e-3 * ts
+}
+
+/// [`tolerance`] given [`tolerance_of_period`], which the cache keeps.
+#[inline(always)]
+fn tolerance_within(t: f64, of_ts: f64) -> f64 {
     // Plain compares, not f64::max/min: both sides are numbers here (t is checked finite by
     // the callers, Ts > 0), and the NaN handling of min/max costs five instructions a step.
     let magnitude = t.abs();
     let own = 1e-9 * if magnitude > 1.0 { magnitude } else { 1.0 };
-    let of_ts = 1e-3 * ts;
     if own < of_ts { own } else { of_ts }
 }
 
@@ -41,9 +52,6 @@ fn last_at_or_before(t: f64, ts: f64, inverse_ts: f64) -> Option<i64> {
     Some(n)
 }
 
-/// The instants of a cache that knows none: every time is past them, so no step is settled.
-const UNKNOWN: f64 = f64::NEG_INFINITY;
-
 /// Within this the neighbouring instants are far inside [`MAX_SAMPLE_INDEX`], so the quick
 /// answer can never accept what `last_at_or_before` would refuse.
 const FAST_COUNT_LIMIT: i64 = (MAX_SAMPLE_INDEX as i64) / 2;
@@ -57,20 +65,23 @@ pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
     SampleCache::default().samples(t, t + h, ts)
 }
 
-/// What the last step or event left for the next one: 1/Ts, the first sample index after the
-/// time it sampled up to, and the instants around that index: the likely answer for the next
-/// step. A cache, not state: it depends on nothing but Ts and that index, and every answer is
-/// checked against the instants themselves (or computed afresh), so copies and comparisons of
-/// the slave ignore it.
+/// What the last step or event left for the next one: 1/Ts, the time it sampled up to, the
+/// first sample index after that time, and the instants at and after that index: the likely
+/// answer for the next step, which starts where the last one ended. A cache, not state: it
+/// depends on nothing but Ts and that time, and every answer is checked against them (or
+/// computed afresh), so copies and comparisons of the slave ignore it.
 #[derive(Clone, Copy, Debug)]
 pub struct SampleCache {
     ts: f64,
     inverse_ts: f64,
+    /// [`tolerance_of_period`] of Ts.
+    of_ts: f64,
     next: i64,
-    /// `(next - 1) as f64 * ts`, `next as f64 * ts` and `(next + 1) as f64 * ts`, the
-    /// expressions the general answer compares with; [`UNKNOWN`] when `next` is too far out
-    /// for the quick answer.
-    at_previous: f64,
+    /// The time `next` is the first index after; NaN (which equals no time) when there is
+    /// none, or `next` is too far out for the quick answer.
+    continues_from: f64,
+    /// `next as f64 * ts` and `(next + 1) as f64 * ts`, the expressions the general answer
+    /// compares with.
     at_next: f64,
     at_following: f64,
 }
@@ -92,25 +103,26 @@ impl SampleCache {
         let mut cache = SampleCache {
             ts,
             inverse_ts: 1.0 / ts,
+            of_ts: tolerance_of_period(ts),
             next: 0,
-            at_previous: UNKNOWN,
-            at_next: UNKNOWN,
-            at_following: UNKNOWN,
+            continues_from: f64::NAN,
+            at_next: f64::NAN,
+            at_following: f64::NAN,
         };
-        cache.go_on_from(0);
+        cache.go_on_from(0, f64::NAN);
         cache
     }
 
-    /// Records `next` as the first index after the last step.
+    /// Records `next` as the first index after `time`, where the last step ended.
     #[inline(always)]
-    fn go_on_from(&mut self, next: i64) {
+    fn go_on_from(&mut self, next: i64, time: f64) {
         self.next = next;
         if (-FAST_COUNT_LIMIT..FAST_COUNT_LIMIT).contains(&next) {
-            self.at_previous = (next - 1) as f64 * self.ts;
+            self.continues_from = time;
             self.at_next = next as f64 * self.ts;
             self.at_following = (next + 1) as f64 * self.ts;
         } else {
-            self.at_next = UNKNOWN;
+            self.continues_from = f64::NAN;
         }
     }
 
@@ -124,32 +136,55 @@ impl SampleCache {
                 None => self.next..self.next,
             });
         }
-        if self.ts != ts {
-            *self = SampleCache::for_period(ts);
-        }
+        self.keep_for(ts);
         // Any other step (a jump, several instants, another Ts) is counted afresh.
         let first = last_at_or_before(from, ts, self.inverse_ts)? + 1;
         let last = last_at_or_before(to, ts, self.inverse_ts)?;
-        let range = first..(last + 1).max(first);
-        self.go_on_from(range.end);
-        Some(range)
+        if last < first {
+            // An empty range from later to earlier (no step has it): no quick answer after it.
+            self.go_on_from(first, f64::NAN);
+            return Some(first..first);
+        }
+        self.go_on_from(last + 1, to);
+        Some(first..last + 1)
     }
 
-    /// [`Self::samples`] for the usual step: one that starts between the last instant the
-    /// last step sampled and the next, and reaches at most one instant further. `Some` of the
-    /// index of the instant it holds, if any; `None` for any other step (nothing changes
-    /// then). Exact: these compares of the step's ends (with their tolerance) with the
-    /// instants are the ones that settle the general answer.
+    /// [`Self::samples`] for the usual step: one that starts exactly where the last one ended
+    /// and reaches at most one instant further. `Some` of the index of the instant it holds,
+    /// if any; `None` for any other step (nothing changes then). Exact: the step's first
+    /// instant is the last one's `next`, and these compares of its end (with its tolerance)
+    /// with the instants are the ones that settle the general answer.
     #[inline(always)]
     pub fn going_on(&mut self, from: f64, to: f64, ts: f64) -> Option<Option<i64>> {
-        let start = from + tolerance(from, ts);
-        // NaN and UNKNOWN fail every compare.
-        let starts_at_next = self.at_previous <= start && start < self.at_next;
-        if self.ts != ts || !starts_at_next {
+        if self.ts != ts {
             return None;
         }
-        let limit = to + tolerance(to, ts);
+        self.going_on_in_period(from, to)
+    }
+
+    /// Makes this a cache for the period `ts` (a new one if it was for another), so that
+    /// [`Self::going_on_in_period`] may be asked.
+    pub fn keep_for(&mut self, ts: f64) {
+        if self.ts != ts {
+            *self = SampleCache::for_period(ts);
+        }
+    }
+
+    /// [`Self::going_on`] for a cache known to be for the step's period ([`Self::keep_for`]).
+    #[inline(always)]
+    pub fn going_on_in_period(&mut self, from: f64, to: f64) -> Option<Option<i64>> {
+        // The step starts where the last one ended: its first instant is `next`.
+        if from != self.continues_from {
+            return None;
+        }
+        let limit = to + tolerance_within(to, self.of_ts);
         if limit < self.at_next {
+            // Going on from `to` keeps `next` only for a step that ends after it starts (the
+            // general answer settles one that goes back).
+            if to < from {
+                return None;
+            }
+            self.continues_from = to;
             return Some(None);
         }
         if limit < self.at_following {
@@ -157,11 +192,11 @@ impl SampleCache {
             if next + 1 < FAST_COUNT_LIMIT {
                 // The instants around the next index are known but one.
                 self.next = next + 1;
-                self.at_previous = self.at_next;
+                self.continues_from = to;
                 self.at_next = self.at_following;
-                self.at_following = (next + 2) as f64 * ts;
+                self.at_following = (next + 2) as f64 * self.ts;
             } else {
-                self.go_on_from(next + 1);
+                self.go_on_from(next + 1, to);
             }
             return Some(Some(next));
         }

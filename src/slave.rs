@@ -13,7 +13,9 @@ use crate::variables::{
 
 mod model_exchange;
 mod usual_step;
+
 pub use model_exchange::EventInfo;
+pub use usual_step::UsualStep;
 
 use crate::refusal::{Refusal, ValveResult};
 
@@ -21,7 +23,10 @@ use crate::refusal::{Refusal, ValveResult};
 /// the bits, and the step asks this several times.
 #[inline]
 fn finite(x: f64) -> bool {
-    x.abs() < f64::INFINITY
+    // x · 0 is ±0 for a finite x and NaN for an infinite or NaN one, and `<=` is one branch
+    // where `==` is two. LLVM turns `x.abs() < INFINITY` back into the integer test (7
+    // instructions against 6).
+    x * 0.0 <= 0.0
 }
 
 /// A parameter's value against the table: finite, and within its min and max where it has
@@ -114,6 +119,10 @@ impl Instants {
             return (self.t, self.op);
         }
         let time = n as f64 * self.ts;
+        if self.slope == 0.0 {
+            // Held: the OP itself (as the usual step takes it), not OP + 0.
+            return (time, self.op);
+        }
         (time, self.op + self.slope * (time - self.t))
     }
 
@@ -174,6 +183,9 @@ pub struct Slave {
     pub(crate) sampled_until: f64,
     /// Where the next step's samples start (a cache: not saved, not compared).
     pub(crate) samples: SampleCache,
+    /// What the usual step may take as settled (see [`Slave::settle_usual_step`]; not saved,
+    /// not compared).
+    pub(crate) usual: UsualStep,
 }
 
 impl Default for Slave {
@@ -209,6 +221,7 @@ impl Slave {
             interface,
             sampled_until: 0.0,
             samples: SampleCache::default(),
+            usual: UsualStep::Unsettled,
         }
     }
 
@@ -599,6 +612,24 @@ impl Slave {
         (vr == vr::STUCK).then(|| self.output().stuck)
     }
 
+    /// The Real masters set every step, OP, with one compare of its reference: what
+    /// [`Self::set_reals`] does with one input once the call is allowed (inputs take any
+    /// value). False, having changed nothing, for any other reference.
+    #[inline(always)]
+    pub fn usual_set_real(&mut self, vr: u32, value: f64) -> bool {
+        let Some(slot) = self.input_real_slot(vr) else {
+            return false;
+        };
+        *slot = value;
+        true
+    }
+
+    /// No usual set: every set of the type goes the full way.
+    #[inline(always)]
+    pub fn no_usual_set<T>(&mut self, _vr: u32, _value: T) -> bool {
+        false
+    }
+
     /// No usual read: every read of the type goes the full way.
     #[inline(always)]
     pub fn no_usual<T>(&self, _vr: u32) -> Option<T> {
@@ -616,7 +647,8 @@ impl Slave {
     }
 
     /// The step (t, t + h]. With Ts = 0 it samples the OP that was set for `t`; with Ts > 0 it
-    /// takes the samples at the multiples of Ts in (t, t + h], OP held at its value for `t` or
+    /// takes the samples at the multiples of Ts in (t, t + h] (from the FMU's time, which t
+    /// matches within the time tolerance), OP held at its value for `t` or
     /// extrapolated with the input derivative. From then on MV and stuck report the last sample.
     /// `on_event` hears of break-aways, sticking and skipped fixed-point samples.
     #[inline(always)]
@@ -628,7 +660,10 @@ impl Slave {
     ) -> ValveResult<()> {
         self.check_step(t, h)?;
         let samples = if self.ts > 0.0 {
-            match self.samples.samples(t, t + h, self.ts) {
+            // From the FMU's own time, which t matches: a step takes the instants the last
+            // one left, so none is lost or taken twice when the master's t is a rounding
+            // error off.
+            match self.samples.samples(self.time, t + h, self.ts) {
                 Some(samples) => samples,
                 None => {
                     return Err(Refusal::StepTooFarForInstants {
@@ -655,6 +690,20 @@ impl Slave {
     #[inline(always)]
     fn check_step(&self, t: f64, h: f64) -> ValveResult<()> {
         self.require(Call::DoStep)?;
+        self.check_step_arguments(t, h)
+    }
+
+    /// The checks of a step that depend on its arguments (see [`Self::check_step`]).
+    #[inline(always)]
+    fn check_step_arguments(&self, t: f64, h: f64) -> ValveResult<()> {
+        self.check_step_timing(t, h)?;
+        Self::check_step_bounded(t, h)?;
+        self.check_step_end_and_op(t, h)
+    }
+
+    /// A step of h > 0 from the FMU's time (see [`Self::check_step`]).
+    #[inline(always)]
+    fn check_step_timing(&self, t: f64, h: f64) -> ValveResult<()> {
         // Finiteness by float compares (NaN fails every one): `is_finite` is integer work on
         // the bits, and these run on every step.
         let positive = h > 0.0; // false for NaN too
@@ -665,10 +714,15 @@ impl Slave {
         if !on_time {
             return Err(Refusal::OffTime { t, time: self.time });
         }
-        // t is finite now (it matches the FMU's time) and h > 0, so t + h > -inf and one
-        // compare of the end covers an infinite h and an end that overflows. Without a stop
-        // time nothing else bounds the end: an infinite time would make every later
-        // communication point match.
+        Ok(())
+    }
+
+    /// A finite end, once [`Self::check_step_timing`] has passed: t is finite (it matches the
+    /// FMU's time) and h > 0, so t + h > -inf and one compare of the end covers an infinite h
+    /// and an end that overflows. Without a stop time nothing else bounds the end: an
+    /// infinite time would make every later communication point match.
+    #[inline(always)]
+    fn check_step_bounded(t: f64, h: f64) -> ValveResult<()> {
         let bounded = t + h < f64::INFINITY; // false for NaN too
         if !bounded {
             return Err(if finite(h) {
@@ -677,6 +731,12 @@ impl Slave {
                 Refusal::StepSize { h }
             });
         }
+        Ok(())
+    }
+
+    /// The stop time and a finite OP (see [`Self::check_step`]).
+    #[inline(always)]
+    fn check_step_end_and_op(&self, t: f64, h: f64) -> ValveResult<()> {
         if let Some(stop) = self.stop_time
             && t + h > stop + time_tolerance(stop)
         {
@@ -778,6 +838,19 @@ mod tests {
             if input {
                 for value in [0.0, -5.0, 1e300, f64::NAN, f64::INFINITY] {
                     assert!(slave.real_to_set(vr, value).is_ok(), "vr {vr} = {value}");
+                }
+            }
+            // The usual set is the full set of one input, and declines anything else
+            // untouched.
+            for value in [55.0, f64::NAN] {
+                let (mut usual, mut full) = (slave.clone(), slave.clone());
+                let done = usual.usual_set_real(vr, value);
+                assert_eq!(done, input, "vr {vr}");
+                if done {
+                    full.set_reals(&[vr], &[value]).unwrap();
+                    assert_eq!(format!("{usual:?}"), format!("{full:?}"), "vr {vr}");
+                } else {
+                    assert_eq!(format!("{usual:?}"), format!("{slave:?}"), "vr {vr}");
                 }
             }
         }

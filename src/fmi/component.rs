@@ -12,7 +12,7 @@ use super::logger::Logger;
 use super::names::{FmiVersion, name};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
-use crate::state_machine::Call;
+use crate::state_machine::{Call, Interface};
 
 /// Marks live instances, so a stale or foreign pointer is refused instead of used.
 const COMPONENT_MAGIC: u64 = 0x5354_4943_5449_4f4e; // "STICTION"
@@ -65,17 +65,6 @@ impl Component {
         }
     }
 
-    /// The instance behind `c` to look at before a call takes it (`None` as for
-    /// [`Component::from_raw`]).
-    ///
-    /// # Safety
-    /// As for [`Component::from_raw`], and no mutable borrow of the instance may be live.
-    #[inline(always)]
-    pub unsafe fn peek<'a>(c: fmi2Component) -> Option<&'a Component> {
-        // SAFETY: as promised by the caller.
-        unsafe { Self::from_raw(c) }.map(|component| &*component)
-    }
-
     /// Frees an instance made by [`Component::into_raw`].
     ///
     /// # Safety
@@ -87,6 +76,13 @@ impl Component {
             (*component).magic = 0;
             drop(Box::from_raw(component));
         }
+    }
+
+    /// Settles what the hot step may take as given until the next call that goes the full
+    /// way: every such call ends here ([`guarded`], [`finish`]).
+    fn settle(&mut self) {
+        let logger = &self.logger;
+        self.slave.settle_usual_step(|| logger.events_enabled());
     }
 
     /// Logs the outcome of a call and turns it into a status.
@@ -224,7 +220,15 @@ pub fn guarded(
         Err(refusal) => Ok(Err(refusal)),
     };
     match outcome {
-        Ok(Ok(status)) if !component.logger.has_queued() => status,
+        Ok(Ok(status)) if !component.logger.has_queued() => {
+            // A Model Exchange call that succeeds was made on a Model Exchange instance, which
+            // is never settled (and one made on a Co-Simulation instance is refused, and
+            // settles in `finish`): nothing to do, and `call` is a constant here.
+            if call.interface() != Some(Interface::ModelExchange) {
+                component.settle();
+            }
+            status
+        }
         outcome => finish(component, outcome),
     }
 }
@@ -319,21 +323,31 @@ pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status 
     in_full(c, call, body)
 }
 
-/// A step: `plain` on the hot path, or `logged` in full, out of line, when the instance logs
-/// step events (the logging body calls a formatter per event and needs the logger; the plain
-/// one calls nothing).
+/// A step: `plain`'s usual case on the hot path, else in full, out of line: `logged` when the
+/// instance logs step events (the logging body calls a formatter per event and needs the
+/// logger), `plain` otherwise. The usual step asks nothing of the call sequence or the logger:
+/// the last full call settled both (`Slave::settle_usual_step`).
 #[inline(always)]
 pub fn unless_logging_events(
     c: fmi2Component,
     plain: impl HotBody,
     logged: impl HotBody,
 ) -> fmi2Status {
-    // SAFETY: an fmi2Component from the master is NULL or one this FMU returned, and no call
-    // holds it now.
-    if unsafe { Component::peek(c) }.is_some_and(|component| component.logger.events_enabled()) {
-        return in_full(c, Call::DoStep, logged);
+    // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
+    if let Some(component) = unsafe { Component::from_raw(c) } {
+        match catch_unwind(AssertUnwindSafe(|| plain.run_usual(&mut component.slave))) {
+            Ok(true) => return fmi2Status_fmi2OK,
+            Err(panic) => {
+                component.call = Call::DoStep;
+                return finish(component, Err(panic));
+            }
+            Ok(false) if component.logger.events_enabled() => {
+                return in_full(c, Call::DoStep, logged);
+            }
+            Ok(false) => {}
+        }
     }
-    hot_path(c, Call::DoStep, plain)
+    in_full(c, Call::DoStep, plain)
 }
 
 /// The call of [`hot_path`] that its usual case declined (or NULL, or out of sequence), run in
@@ -369,6 +383,8 @@ fn finish(
                 fmi2Status_fmi2Fatal
             }
         };
+        // Before the messages go: a logger may call back into the instance.
+        component.settle();
         if let Some(outbox) = component.logger.outbox() {
             outbox.deliver();
         }

@@ -226,7 +226,7 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 /// arrays themselves (no copy, no allocation: masters make these calls every step).
 macro_rules! get_set {
     ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
-     $slave_get:path, $slave_set:path, $usual_get:expr) => {
+     $slave_get:path, $slave_set:path, $usual_get:expr, $usual_set:expr) => {
         /// # Safety
         /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
         #[unsafe(no_mangle)]
@@ -310,6 +310,7 @@ macro_rules! get_set {
                 values: 1,
                 null: "vr or value",
                 set: $slave_set,
+                usual: $usual_set,
             };
             /// The call of several values, out of line.
             #[inline(never)]
@@ -334,7 +335,8 @@ get_set!(
     Call::SetReal,
     Slave::get_reals,
     Slave::set_reals,
-    Slave::usual_real
+    Slave::usual_real,
+    Slave::usual_set_real
 );
 get_set!(
     fmi2GetInteger,
@@ -344,7 +346,8 @@ get_set!(
     Call::SetInteger,
     Slave::get_integers,
     Slave::set_integers,
-    Slave::no_usual
+    Slave::no_usual,
+    Slave::no_usual_set
 );
 get_set!(
     fmi2GetBoolean,
@@ -354,7 +357,8 @@ get_set!(
     Call::SetBoolean,
     get_c_booleans,
     set_c_booleans,
-    |slave: &Slave, vr| slave.usual_boolean(vr).map(c_int::from)
+    |slave: &Slave, vr| slave.usual_boolean(vr).map(c_int::from),
+    Slave::no_usual_set
 );
 
 /// fmi2Boolean is a C int; the slave speaks `bool`. Outputs are written only on success.

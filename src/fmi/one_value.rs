@@ -6,7 +6,7 @@
 
 use fmi_sys::fmi2::{fmi2Component, fmi2Status};
 
-use super::component::{Component, HotBody, OnSlave, hot_path};
+use super::component::{Component, HotBody, hot_path};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::Call;
@@ -71,20 +71,37 @@ where
     }
 }
 
-/// A setter of one value, as [`GetOne`]. Its checks are [`GetOne`]'s written out again: a
+/// A setter of one value, as [`GetOne`]; `usual` sets the input masters set every step (or
+/// declines, and `set` runs out of line). Its checks are [`GetOne`]'s written out again: a
 /// shared helper measured an instruction more on fmi2SetReal (two on fmi3GetFloat64's path).
 #[derive(Clone, Copy)]
-pub struct SetOne<T: Copy, F: Copy> {
+pub struct SetOne<T: Copy, F: Copy, U: Copy> {
     pub vr: *const u32,
     pub value: *const T,
     pub values: usize,
     pub null: &'static str,
     pub set: F,
+    pub usual: U,
 }
 
-impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> OnSlave for SetOne<T, F> {
+impl<T, F, U> HotBody for SetOne<T, F, U>
+where
+    T: Copy,
+    F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>,
+    U: Copy + Fn(&mut Slave, u32, T) -> bool,
+{
     #[inline(always)]
-    fn on(self, slave: &mut Slave) -> ValveResult<()> {
+    fn run_usual(self, slave: &mut Slave) -> bool {
+        if self.values != 1 || self.vr.is_null() || self.value.is_null() {
+            return false;
+        }
+        // SAFETY: non-null, and the master passes arrays of one element.
+        let (vr, value) = unsafe { (*self.vr, *self.value) };
+        (self.usual)(slave, vr, value)
+    }
+
+    #[inline(always)]
+    fn run(self, component: &mut Component) -> ValveResult<()> {
         if self.values != 1 {
             return Err(Refusal::ValueCount {
                 vrs: 1,
@@ -101,7 +118,7 @@ impl<T: Copy, F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>> OnSlave
                 std::slice::from_raw_parts(self.value, 1),
             )
         };
-        (self.set)(slave, vrs, input)
+        (self.set)(&mut component.slave, vrs, input)
     }
 }
 

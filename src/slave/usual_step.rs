@@ -1,42 +1,95 @@
 //! The usual step on a path of its own: the one the hot entry points take, with no call in it.
-//! It shares every check with [`Slave::do_step`] and only declines what it does not do; the
-//! test below holds it to doing exactly what `do_step` does.
+//! What does not depend on the step's arguments (the call sequence, event logging, input
+//! derivatives, the sample period) is settled once, by the last call that went the full way,
+//! and the usual step checks the rest with the same functions as [`Slave::do_step`]. It only
+//! declines what it does not do; the tests below hold it to doing exactly what `do_step` does,
+//! and hold every call that may follow the settling to keeping what was settled.
 
 use super::Slave;
+use crate::state_machine::{Call, Interface};
+
+/// What every step until the next full call may take as given. A cache, not state: copies and
+/// comparisons of the slave ignore it, and a restored or new slave has it unsettled.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(u8)]
+pub enum UsualStep {
+    /// Nothing is settled: the step goes the full way.
+    #[default]
+    Unsettled,
+    /// A step is allowed now, no event is logged, no input derivative is set, and Ts = 0:
+    /// the step samples the OP set for it.
+    Held,
+    /// As `Held`, but Ts > 0 and the sample cache is for Ts.
+    Sampled,
+}
+
+impl PartialEq for UsualStep {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
 
 impl Slave {
-    /// [`Self::do_step`] when it is the usual step, without events to tell: Ts = 0, or a step
-    /// that goes on from the last one and holds at most one instant (the sample cache's quick
-    /// answer). True when done, exactly as `do_step` would have done it; false when it
-    /// declines, having changed nothing (but the cache, which answers the same either way), and
-    /// `do_step` must be asked, which refuses or does it. Nothing here makes a call, so the
-    /// entry point that runs it needs no frame.
+    /// Settles what the usual step may take as given until the next call that is not a usual
+    /// one (the FMI layer calls this at the end of every call that goes the full way). The calls
+    /// that may come in between, usual steps and sets and gets of any value, keep it true: none
+    /// can change the call sequence's state but to StepComplete, a parameter, or the input
+    /// derivatives (tested below).
+    /// `logging_events` is asked last: most calls that get here are of Model Exchange or
+    /// before initialisation, and end at the first test.
     #[inline(always)]
-    pub fn usual_step(&mut self, t: f64, h: f64) -> bool {
-        if self.check_step(t, h).is_err() {
-            return false;
+    pub(crate) fn settle_usual_step(&mut self, logging_events: impl FnOnce() -> bool) {
+        // A Model Exchange instance has no step: it is never settled, and its calls (five
+        // an event) pay one compare here.
+        if self.interface != Interface::CoSimulation {
+            return;
         }
-        // The step's one sample (its time and OP), if it has one. Ts = 0 apart: through
-        // `Instants::at` the compiler computes both of its cases (measured: 11 instructions).
-        let sample = if self.ts > 0.0 {
-            match self.samples.going_on(t, t + h, self.ts) {
-                Some(instant) => instant.map(|n| self.instants(t, n..n + 1).at(n)),
+        self.usual = if self.require(Call::DoStep).is_err()
+            || self.op_slope != 0.0
+            || self.running.is_none()
+            || logging_events()
+        {
+            UsualStep::Unsettled
+        } else if self.ts > 0.0 {
+            self.samples.keep_for(self.ts);
+            UsualStep::Sampled
+        } else {
+            UsualStep::Held
+        };
+    }
+
+    /// [`Self::do_step`] when it is the usual step, without events to tell, once settled
+    /// ([`Self::settle_usual_step`]): Ts = 0, or a step that goes on from the last one and holds
+    /// at most one instant (the sample cache's quick answer). True when done, exactly as
+    /// `do_step` would have done it; false when it declines, having changed nothing (but the
+    /// cache, which answers the same either way), and `do_step` must be asked, which refuses or
+    /// does it. Nothing here makes a call, so the entry point that runs it needs no frame.
+    #[inline(always)]
+    pub(crate) fn usual_step(&mut self, t: f64, h: f64) -> bool {
+        // The step's one sample (its time; OP is held, no derivative is set), if it has one.
+        let sample = if matches!(self.usual, UsualStep::Sampled) {
+            if self.check_step_timing(t, h).is_err() || self.check_step_end_and_op(t, h).is_err() {
+                return false;
+            }
+            // A quick answer implies a finite end (it is below a finite instant), so
+            // `check_step_bounded` has nothing to add.
+            match self.samples.going_on_in_period(self.time, t + h) {
+                Some(instant) => instant.map(|n| n as f64 * self.ts),
                 None => return false,
             }
+        } else if matches!(self.usual, UsualStep::Held) {
+            if self.check_step_arguments(t, h).is_err() {
+                return false;
+            }
+            Some(t)
         } else {
-            Some((t, self.op))
-        };
-        if self
-            .check_extrapolation(h, i64::from(sample.is_some()))
-            .is_err()
-        {
             return false;
-        }
+        };
         let Some(running) = self.running.as_mut() else {
             return false;
         };
-        if let Some((time, u)) = sample {
-            running.sample_at(time, u, &mut |_| {});
+        if let Some(time) = sample {
+            running.sample_at(time, self.op, &mut |_| {});
         }
         self.end_step(t + h);
         true
@@ -49,6 +102,7 @@ mod tests {
     use crate::sampling::SampleCache;
     use crate::state_machine::MachineState;
     use crate::variables::vr;
+    use crate::variables::{VARIABLES, VarType};
 
     /// Slaves in every state a step can meet, with and without a stop time, at each sample
     /// period, with a held or extrapolated (or overflowing) OP, a NaN OP, every model, and a
@@ -141,13 +195,15 @@ mod tests {
     fn seen(slave: &Slave) -> String {
         let mut slave = slave.clone();
         slave.samples = SampleCache::default();
+        slave.usual = UsualStep::Unsettled;
         format!("{slave:?}")
     }
 
     #[test]
     fn the_usual_step_does_what_do_step_does_or_declines_having_changed_nothing() {
         let (mut done, mut declined) = (0, 0);
-        for slave in slaves() {
+        for mut slave in slaves() {
+            slave.settle_usual_step(|| false);
             for (t, h) in steps(slave.time()) {
                 let mut usual = slave.clone();
                 let mut full = slave.clone();
@@ -191,6 +247,7 @@ mod tests {
         // The first step finds the instants afresh (the cache knows none yet).
         slave.do_step(0.0, 0.01, |_| {}).unwrap();
         reference.do_step(0.0, 0.01, |_| {}).unwrap();
+        slave.settle_usual_step(|| false);
         let mut t = 0.01;
         for k in 0..1000 {
             let op = 50.0 + 20.0 * (k as f64 * 0.05).sin();
@@ -209,5 +266,80 @@ mod tests {
             t += h;
         }
         assert_eq!(slave.state, MachineState::StepComplete);
+    }
+
+    /// What settling finds, comparable (the type's own comparison ignores it, as a cache).
+    fn settled(slave: &mut Slave, logging_events: bool) -> u8 {
+        slave.settle_usual_step(|| logging_events);
+        slave.usual as u8
+    }
+
+    #[test]
+    fn a_slave_that_logs_events_or_may_not_step_or_extrapolates_has_nothing_settled() {
+        let mut kinds = [0; 3];
+        for mut slave in slaves() {
+            assert_eq!(settled(&mut slave, true), UsualStep::Unsettled as u8);
+            let kind = settled(&mut slave, false);
+            kinds[kind as usize] += 1;
+            let expected = if slave.require(Call::DoStep).is_err()
+                || slave.op_slope != 0.0
+                || slave.running.is_none()
+            {
+                UsualStep::Unsettled
+            } else if slave.ts > 0.0 {
+                UsualStep::Sampled
+            } else {
+                UsualStep::Held
+            };
+            assert_eq!(kind, expected as u8, "{slave:?}");
+            for (t, h) in steps(slave.time()) {
+                if kind == UsualStep::Unsettled as u8 {
+                    assert!(
+                        !slave.clone().usual_step(t, h),
+                        "{t} {h}: unsettled, but done"
+                    );
+                }
+            }
+        }
+        assert!(kinds.iter().all(|&k| k > 10), "{kinds:?}");
+    }
+
+    /// The calls a master may make between two full calls (usual steps, sets and gets of one
+    /// value of any variable, good or bad) keep what was settled true.
+    #[test]
+    fn what_is_settled_stays_true_until_the_next_full_call() {
+        let values = [0.0, 55.0, -1.0, 0.02, f64::NAN, f64::INFINITY];
+        let mut checked = 0;
+        for mut slave in slaves() {
+            let kind = settled(&mut slave, false);
+            if kind == UsualStep::Unsettled as u8 {
+                continue;
+            }
+            let mut after_calls = Vec::new();
+            for (t, h) in steps(slave.time()) {
+                let mut stepped = slave.clone();
+                if stepped.usual_step(t, h) {
+                    after_calls.push(stepped);
+                }
+            }
+            for var in VARIABLES {
+                for &value in &values {
+                    let mut set = slave.clone();
+                    let done = match var.var_type {
+                        VarType::Real => set.set_reals(&[var.vr], &[value]).is_ok(),
+                        VarType::Integer => set.set_integers(&[var.vr], &[value as i32]).is_ok(),
+                        VarType::Boolean => set.set_booleans(&[var.vr], &[value > 0.0]).is_ok(),
+                    };
+                    if done {
+                        after_calls.push(set);
+                    }
+                }
+            }
+            for mut after in after_calls {
+                assert_eq!(settled(&mut after, false), kind, "{after:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 1000, "{checked}");
     }
 }

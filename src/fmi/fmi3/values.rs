@@ -31,7 +31,7 @@ fn set_float64s(slave: &mut Slave, vrs: &[u32], values: &[f64]) -> ValveResult<(
 /// Generates a typed FMI 3.0 get and set pair on the core's accessors, on the hot path.
 macro_rules! get_set {
     ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
-     $slave_get:path, $slave_set:path, $usual_get:expr) => {
+     $slave_get:path, $slave_set:path, $usual_get:expr, $usual_set:expr) => {
         /// # Safety
         /// Arrays of `n_value_references` and `n_values` elements, or NULL when empty.
         #[unsafe(no_mangle)]
@@ -146,6 +146,7 @@ macro_rules! get_set {
                 values: n_values,
                 null: "valueReferences or values",
                 set: $slave_set,
+                usual: $usual_set,
             };
             /// The call of several values, out of line.
             #[inline(never)]
@@ -185,7 +186,8 @@ get_set!(
     Call::SetReal,
     Slave::get_reals_and_time,
     set_float64s,
-    Slave::usual_real
+    Slave::usual_real,
+    Slave::usual_set_real
 );
 get_set!(
     fmi3GetInt32,
@@ -195,7 +197,8 @@ get_set!(
     Call::SetInteger,
     Slave::get_integers,
     Slave::set_integers,
-    Slave::no_usual
+    Slave::no_usual,
+    Slave::no_usual_set
 );
 get_set!(
     fmi3GetBoolean,
@@ -205,7 +208,8 @@ get_set!(
     Call::SetBoolean,
     Slave::get_booleans,
     Slave::set_booleans,
-    Slave::usual_boolean
+    Slave::usual_boolean,
+    Slave::no_usual_set
 );
 
 /// A get or set of a type without variables: an empty request succeeds; otherwise the first

@@ -305,6 +305,19 @@ pub fn unsupported_call(c: fmi2Component, function: &'static str, why: &'static 
 /// never carries a refusal's payload.
 #[inline(always)]
 pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
+    hot_path_else(c, call, body, || in_full(c, call, body))
+}
+
+/// [`hot_path`] with the way out of line given: `in_full` runs the same body in full (a C
+/// function that takes the call's own arguments, for the one-value calls: it cannot unwind and
+/// needs nothing stored, so it is reached by a jump).
+#[inline(always)]
+pub fn hot_path_else(
+    c: fmi2Component,
+    call: Call,
+    body: impl HotBody,
+    in_full: impl FnOnce() -> fmi2Status,
+) -> fmi2Status {
     // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
     if let Some(component) = unsafe { Component::from_raw(c) }
         && component.slave.require(call).is_ok()
@@ -320,7 +333,7 @@ pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status 
             Ok(false) => {}
         }
     }
-    in_full(c, call, body)
+    in_full()
 }
 
 /// A step: `plain`'s usual case on the hot path, else in full, out of line: `logged` when the
@@ -342,18 +355,25 @@ pub fn unless_logging_events(
                 return finish(component, Err(panic));
             }
             Ok(false) if component.logger.events_enabled() => {
-                return in_full(c, Call::DoStep, logged);
+                return step_in_full(c, logged);
             }
             Ok(false) => {}
         }
     }
-    in_full(c, Call::DoStep, plain)
+    step_in_full(c, plain)
+}
+
+/// [`in_full`] for a step, as a C function: it cannot unwind (its panics are caught inside), so
+/// the hot step reaches it by a jump and keeps no frame of its own.
+#[inline(never)]
+extern "C" fn step_in_full<B: HotBody>(c: fmi2Component, body: B) -> fmi2Status {
+    in_full(c, Call::DoStep, body)
 }
 
 /// The call of [`hot_path`] that its usual case declined (or NULL, or out of sequence), run in
 /// full: it does the rarer case or says why not.
 #[inline(never)]
-fn in_full(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
+pub fn in_full(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
     guarded(c, call, |component| {
         body.run(component)?;
         Ok(fmi2Status_fmi2OK)

@@ -11,7 +11,8 @@ use fmi_sys::fmi2::{
 };
 
 use super::component::{
-    Component, HotBody, OnSlave, arrays, arrays_mut, guard, hot_path, slice, unless_logging_events,
+    Component, HotBody, OnSlave, arrays, arrays_mut, guard, hot_path, in_full, slice,
+    unless_logging_events,
 };
 use super::logger::{Callback, Logger, c_string};
 use super::names::{FmiVersion, fmi2_name};
@@ -255,17 +256,29 @@ macro_rules! get_set {
                     $slave_get(slave, vrs, out)
                 }
             }
-            let one = GetOne {
-                vr,
-                value,
-                values: 1,
-                null: "vr or value",
-                get: $slave_get,
-                usual: $usual_get,
-            };
+            #[inline(always)]
+            fn one(vr: *const fmi2ValueReference, value: *mut $c_type) -> impl HotBody {
+                GetOne {
+                    vr,
+                    value,
+                    values: 1,
+                    null: "vr or value",
+                    get: $slave_get,
+                    usual: $usual_get,
+                }
+            }
+            /// The call of one value in full, out of line.
+            #[inline(never)]
+            extern "C" fn one_in_full(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                value: *mut $c_type,
+            ) -> fmi2Status {
+                in_full(c, $get_call, one(vr, value))
+            }
             /// The call of several values, out of line.
             #[inline(never)]
-            fn several(
+            extern "C" fn several(
                 c: fmi2Component,
                 vr: *const fmi2ValueReference,
                 nvr: usize,
@@ -273,7 +286,14 @@ macro_rules! get_set {
             ) -> fmi2Status {
                 hot_path(c, $get_call, Arrays { vr, nvr, value })
             }
-            one_or_several(c, $get_call, nvr, one, || several(c, vr, nvr, value))
+            one_or_several(
+                c,
+                $get_call,
+                nvr,
+                one(vr, value),
+                || several(c, vr, nvr, value),
+                || one_in_full(c, vr, value),
+            )
         }
 
         /// # Safety
@@ -304,17 +324,29 @@ macro_rules! get_set {
                     $slave_set(slave, vrs, input)
                 }
             }
-            let one = SetOne {
-                vr,
-                value,
-                values: 1,
-                null: "vr or value",
-                set: $slave_set,
-                usual: $usual_set,
-            };
+            #[inline(always)]
+            fn one(vr: *const fmi2ValueReference, value: *const $c_type) -> impl HotBody {
+                SetOne {
+                    vr,
+                    value,
+                    values: 1,
+                    null: "vr or value",
+                    set: $slave_set,
+                    usual: $usual_set,
+                }
+            }
+            /// The call of one value in full, out of line.
+            #[inline(never)]
+            extern "C" fn one_in_full(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                value: *const $c_type,
+            ) -> fmi2Status {
+                in_full(c, $set_call, one(vr, value))
+            }
             /// The call of several values, out of line.
             #[inline(never)]
-            fn several(
+            extern "C" fn several(
                 c: fmi2Component,
                 vr: *const fmi2ValueReference,
                 nvr: usize,
@@ -322,7 +354,14 @@ macro_rules! get_set {
             ) -> fmi2Status {
                 hot_path(c, $set_call, Arrays { vr, nvr, value })
             }
-            one_or_several(c, $set_call, nvr, one, || several(c, vr, nvr, value))
+            one_or_several(
+                c,
+                $set_call,
+                nvr,
+                one(vr, value),
+                || several(c, vr, nvr, value),
+                || one_in_full(c, vr, value),
+            )
         }
     };
 }

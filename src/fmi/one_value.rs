@@ -6,7 +6,7 @@
 
 use fmi_sys::fmi2::{fmi2Component, fmi2Status};
 
-use super::component::{Component, HotBody, hot_path};
+use super::component::{Component, HotBody, hot_path_else};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::Call;
@@ -122,9 +122,9 @@ where
     }
 }
 
-/// `one` when the call has one value reference, else `several`: a call of a function that
-/// takes the C arguments as they came (in registers), so that it is a tail call and the
-/// one-value path stores nothing for it.
+/// `one` when the call has one value reference, else `several`: each way out of line is a C
+/// function that takes the C arguments as they came (in registers), so that it is reached by a
+/// jump and the one-value path stores nothing for it (`one_in_full` runs `one` in full).
 #[inline(always)]
 pub fn one_or_several(
     c: fmi2Component,
@@ -132,9 +132,10 @@ pub fn one_or_several(
     references: usize,
     one: impl HotBody,
     several: impl FnOnce() -> fmi2Status,
+    one_in_full: impl FnOnce() -> fmi2Status,
 ) -> fmi2Status {
     if references != 1 {
         return several();
     }
-    hot_path(c, call, one)
+    hot_path_else(c, call, one, one_in_full)
 }

@@ -8,7 +8,9 @@ use fmi_sys::fmi3::{
     fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3ValueReference,
 };
 
-use crate::fmi::component::{OnSlave, arrays, arrays_mut, hot_path, outside_the_table};
+use crate::fmi::component::{
+    HotBody, OnSlave, arrays, arrays_mut, hot_path, in_full, outside_the_table,
+};
 use crate::fmi::one_value::{GetOne, SetOne, one_or_several};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
@@ -68,17 +70,34 @@ macro_rules! get_set {
                     $slave_get(slave, vrs, out)
                 }
             }
-            let one = GetOne {
-                vr: value_references,
-                value: values,
-                values: n_values,
-                null: "valueReferences or values",
-                get: $slave_get,
-                usual: $usual_get,
-            };
+            #[inline(always)]
+            fn one(
+                vr: *const fmi3ValueReference,
+                value: *mut $c_type,
+                values: usize,
+            ) -> impl HotBody {
+                GetOne {
+                    vr,
+                    value,
+                    values,
+                    null: "valueReferences or values",
+                    get: $slave_get,
+                    usual: $usual_get,
+                }
+            }
+            /// The call of one value in full, out of line.
+            #[inline(never)]
+            extern "C" fn one_in_full(
+                instance: fmi3Instance,
+                vr: *const fmi3ValueReference,
+                value: *mut $c_type,
+                values: usize,
+            ) -> fmi3Status {
+                in_full(instance, $get_call, one(vr, value, values))
+            }
             /// The call of several values, out of line.
             #[inline(never)]
-            fn several(
+            extern "C" fn several(
                 instance: fmi3Instance,
                 vr: *const fmi3ValueReference,
                 nvr: usize,
@@ -93,15 +112,22 @@ macro_rules! get_set {
                 };
                 hot_path(instance, $get_call, several)
             }
-            one_or_several(instance, $get_call, n_value_references, one, || {
-                several(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-            })
+            one_or_several(
+                instance,
+                $get_call,
+                n_value_references,
+                one(value_references, values, n_values),
+                || {
+                    several(
+                        instance,
+                        value_references,
+                        n_value_references,
+                        values,
+                        n_values,
+                    )
+                },
+                || one_in_full(instance, value_references, values, n_values),
+            )
         }
 
         /// # Safety
@@ -140,17 +166,34 @@ macro_rules! get_set {
                     $slave_set(slave, vrs, input)
                 }
             }
-            let one = SetOne {
-                vr: value_references,
-                value: values,
-                values: n_values,
-                null: "valueReferences or values",
-                set: $slave_set,
-                usual: $usual_set,
-            };
+            #[inline(always)]
+            fn one(
+                vr: *const fmi3ValueReference,
+                value: *const $c_type,
+                values: usize,
+            ) -> impl HotBody {
+                SetOne {
+                    vr,
+                    value,
+                    values,
+                    null: "valueReferences or values",
+                    set: $slave_set,
+                    usual: $usual_set,
+                }
+            }
+            /// The call of one value in full, out of line.
+            #[inline(never)]
+            extern "C" fn one_in_full(
+                instance: fmi3Instance,
+                vr: *const fmi3ValueReference,
+                value: *const $c_type,
+                values: usize,
+            ) -> fmi3Status {
+                in_full(instance, $set_call, one(vr, value, values))
+            }
             /// The call of several values, out of line.
             #[inline(never)]
-            fn several(
+            extern "C" fn several(
                 instance: fmi3Instance,
                 vr: *const fmi3ValueReference,
                 nvr: usize,
@@ -165,15 +208,22 @@ macro_rules! get_set {
                 };
                 hot_path(instance, $set_call, several)
             }
-            one_or_several(instance, $set_call, n_value_references, one, || {
-                several(
-                    instance,
-                    value_references,
-                    n_value_references,
-                    values,
-                    n_values,
-                )
-            })
+            one_or_several(
+                instance,
+                $set_call,
+                n_value_references,
+                one(value_references, values, n_values),
+                || {
+                    several(
+                        instance,
+                        value_references,
+                        n_value_references,
+                        values,
+                        n_values,
+                    )
+                },
+                || one_in_full(instance, value_references, values, n_values),
+            )
         }
     };
 }

@@ -321,19 +321,26 @@ pub fn hot_path_else(
     // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
     if let Some(component) = unsafe { Component::from_raw(c) }
         && component.slave.require(call).is_ok()
+        && let Some(status) = usual_case(component, call, body)
     {
-        // The call's name is only for messages, so it is recorded on the ways that write one.
-        // The usual case has the valve alone: it cannot have queued a message to deliver.
-        match catch_unwind(AssertUnwindSafe(|| body.run_usual(&mut component.slave))) {
-            Ok(true) => return fmi2Status_fmi2OK,
-            Err(panic) => {
-                component.call = call;
-                return finish(component, Err(panic));
-            }
-            Ok(false) => {}
-        }
+        return status;
     }
     in_full()
+}
+
+/// The usual case of `body` under the panic guard: the status when it was done (or panicked),
+/// `None` when it declined. The call's name is only for messages, so it is recorded on the way
+/// that writes one; the usual case has the valve alone, so it cannot have queued a message.
+#[inline(always)]
+fn usual_case(component: &mut Component, call: Call, body: impl HotBody) -> Option<fmi2Status> {
+    match catch_unwind(AssertUnwindSafe(|| body.run_usual(&mut component.slave))) {
+        Ok(true) => Some(fmi2Status_fmi2OK),
+        Ok(false) => None,
+        Err(panic) => {
+            component.call = call;
+            Some(finish(component, Err(panic)))
+        }
+    }
 }
 
 /// A step: `plain`'s usual case on the hot path, else in full, out of line: `logged` when the
@@ -348,16 +355,11 @@ pub fn unless_logging_events(
 ) -> fmi2Status {
     // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
     if let Some(component) = unsafe { Component::from_raw(c) } {
-        match catch_unwind(AssertUnwindSafe(|| plain.run_usual(&mut component.slave))) {
-            Ok(true) => return fmi2Status_fmi2OK,
-            Err(panic) => {
-                component.call = Call::DoStep;
-                return finish(component, Err(panic));
-            }
-            Ok(false) if component.logger.events_enabled() => {
-                return step_in_full(c, logged);
-            }
-            Ok(false) => {}
+        if let Some(status) = usual_case(component, Call::DoStep, plain) {
+            return status;
+        }
+        if component.logger.events_enabled() {
+            return step_in_full(c, logged);
         }
     }
     step_in_full(c, plain)

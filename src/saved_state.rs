@@ -10,7 +10,7 @@
 //! (FNV-1a over all bytes before it) rejects corrupt ones. Every field is validated on reading.
 
 use crate::model::{Friction, ModelKind, Valve};
-use crate::slave::{Running, Slave};
+use crate::slave::{Running, Slave, StopTime};
 use crate::state_machine::{Interface, MachineState};
 use crate::variables::{self, fnv1a_128};
 
@@ -42,8 +42,9 @@ pub fn to_bytes(slave: &Slave) -> Vec<u8> {
     ] {
         body.extend(x.to_le_bytes());
     }
-    body.push(u8::from(slave.stop_time.is_some()));
-    body.extend(slave.stop_time.unwrap_or(0.0).to_le_bytes());
+    let stop_time = slave.stop_time.get();
+    body.push(u8::from(stop_time.is_some()));
+    body.extend(stop_time.unwrap_or(0.0).to_le_bytes());
     body.push(slave.interface.code());
     body.extend(slave.sampled_until.to_le_bytes());
     match &slave.running {
@@ -216,7 +217,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
         op_slope,
         ts,
         time,
-        stop_time: has_stop.then_some(stop),
+        stop_time: StopTime::new(has_stop.then_some(stop)),
         running,
         interface,
         sampled_until,

@@ -12,7 +12,10 @@ use crate::variables::{
 };
 
 mod model_exchange;
+mod stop_time;
 mod usual_step;
+
+pub use stop_time::StopTime;
 
 pub use model_exchange::EventInfo;
 pub use usual_step::UsualStep;
@@ -176,7 +179,7 @@ pub struct Slave {
     pub(crate) op_slope: f64,
     pub(crate) ts: f64,
     pub(crate) time: f64,
-    pub(crate) stop_time: Option<f64>,
+    pub(crate) stop_time: StopTime,
     pub(crate) running: Option<Running>,
     pub(crate) interface: Interface,
     /// Model Exchange: the sample instants up to this time have been taken.
@@ -216,7 +219,7 @@ impl Slave {
             op_slope: 0.0,
             ts: DEFAULT_TS,
             time: 0.0,
-            stop_time: None,
+            stop_time: StopTime::new(None),
             running: None,
             interface,
             sampled_until: 0.0,
@@ -292,7 +295,7 @@ impl Slave {
         }
         self.time = start_time;
         self.sampled_until = start_time;
-        self.stop_time = stop_time;
+        self.stop_time = StopTime::new(stop_time);
         Ok(())
     }
 
@@ -697,8 +700,8 @@ impl Slave {
     #[inline(always)]
     fn check_step_arguments(&self, t: f64, h: f64) -> ValveResult<()> {
         self.check_step_timing(t, h)?;
-        Self::check_step_bounded(t, h)?;
-        self.check_step_end_and_op(t, h)
+        self.check_step_end(t, h)?;
+        self.check_op(t)
     }
 
     /// A step of h > 0 from the FMU's time (see [`Self::check_step`]).
@@ -710,38 +713,35 @@ impl Slave {
         if !positive {
             return Err(Refusal::StepSize { h });
         }
-        let on_time = (t - self.time).abs() <= time_tolerance(self.time);
+        // A master that adds up its steps passes exactly the time the last step ended at: one
+        // compare settles that, and the tolerance is worked out only for any other t.
+        let on_time = t == self.time || (t - self.time).abs() <= time_tolerance(self.time);
         if !on_time {
             return Err(Refusal::OffTime { t, time: self.time });
         }
         Ok(())
     }
 
-    /// A finite end, once [`Self::check_step_timing`] has passed: t is finite (it matches the
-    /// FMU's time) and h > 0, so t + h > -inf and one compare of the end covers an infinite h
-    /// and an end that overflows. Without a stop time nothing else bounds the end: an
-    /// infinite time would make every later communication point match.
+    /// A finite end no later than the stop time, once [`Self::check_step_timing`] has passed,
+    /// by one compare ([`StopTime::admits`]). Without a stop time nothing else bounds the end:
+    /// an infinite time would make every later communication point match.
     #[inline(always)]
-    fn check_step_bounded(t: f64, h: f64) -> ValveResult<()> {
-        let bounded = t + h < f64::INFINITY; // false for NaN too
-        if !bounded {
-            return Err(if finite(h) {
-                Refusal::StepEndNotFinite { t, h }
-            } else {
-                Refusal::StepSize { h }
+    fn check_step_end(&self, t: f64, h: f64) -> ValveResult<()> {
+        let end = t + h;
+        if !self.stop_time.admits(end) {
+            return Err(match self.stop_time.get() {
+                Some(stop) if end < f64::INFINITY => Refusal::PastStopTime { end, stop },
+                // t is finite (it matches the FMU's time) and h > 0, so the end is +inf.
+                _ if finite(h) => Refusal::StepEndNotFinite { t, h },
+                _ => Refusal::StepSize { h },
             });
         }
         Ok(())
     }
 
-    /// The stop time and a finite OP (see [`Self::check_step`]).
+    /// A finite OP for the step from t (see [`Self::check_step`]).
     #[inline(always)]
-    fn check_step_end_and_op(&self, t: f64, h: f64) -> ValveResult<()> {
-        if let Some(stop) = self.stop_time
-            && t + h > stop + time_tolerance(stop)
-        {
-            return Err(Refusal::PastStopTime { end: t + h, stop });
-        }
+    fn check_op(&self, t: f64) -> ValveResult<()> {
         if !finite(self.op) {
             return Err(Refusal::OpNotFinite { op: self.op, t });
         }

@@ -68,11 +68,9 @@ impl Slave {
     pub(crate) fn usual_step(&mut self, t: f64, h: f64) -> bool {
         // The step's one sample (its time; OP is held, no derivative is set), if it has one.
         let sample = if matches!(self.usual, UsualStep::Sampled) {
-            if self.check_step_timing(t, h).is_err() || self.check_step_end_and_op(t, h).is_err() {
+            if self.check_step_arguments(t, h).is_err() {
                 return false;
             }
-            // A quick answer implies a finite end (it is below a finite instant), so
-            // `check_step_bounded` has nothing to add.
             match self.samples.going_on_in_period(self.time, t + h) {
                 Some(instant) => instant.map(|n| n as f64 * self.ts),
                 None => return false,

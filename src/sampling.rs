@@ -320,6 +320,23 @@ mod tests {
         assert_eq!(taken, 100, "one sample every ten steps of a thousandth");
     }
 
+    /// A master's t may be up to the time tolerance before the FMU's time, so a tiny step can
+    /// end before the time the last one ended at. The quick answer declines it (going on from
+    /// its end would keep an index the end is not after), and the general one has it hold
+    /// nothing and counts the step after it afresh.
+    #[test]
+    fn a_step_that_ends_before_the_last_one_ended_is_counted_afresh() {
+        let (ts, from) = (0.01, 0.1);
+        let mut cache = SampleCache::default();
+        assert_eq!(cache.samples(0.0, from, ts), Some(1..11));
+        let to = from - 1e-13;
+        assert_eq!(cache.going_on_in_period(from, to), None, "declined");
+        assert_eq!(cache.samples(from, to, ts), Some(11..11), "holds nothing");
+        assert_eq!(cache.going_on_in_period(to, 0.11), None, "not continued");
+        assert_eq!(cache.samples(to, 0.11, ts), Some(11..12));
+        assert_eq!(cache.going_on_in_period(0.11, 0.12), Some(Some(12)));
+    }
+
     #[test]
     fn an_hour_is_counted_not_walked() {
         assert_eq!(

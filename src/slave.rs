@@ -776,11 +776,11 @@ impl Slave {
         }
     }
 
-    /// A step's end: the new time, and the input derivative used up.
+    /// A step's end: the new time, and the input derivative used up. (`sampled_until` is
+    /// Model Exchange's: a step has taken its instants by the sample cache.)
     #[inline(always)]
     fn end_step(&mut self, end: f64) {
         self.time = end;
-        self.sampled_until = end;
         self.op_slope = 0.0;
     }
 

@@ -89,7 +89,8 @@ impl Slave {
         if let Some(time) = sample {
             running.sample_at(time, self.op, &mut |_| {});
         }
-        self.end_step(t + h);
+        // `end_step`, but for the input derivative: none is set (settled).
+        self.time = t + h;
         true
     }
 }
@@ -181,6 +182,8 @@ mod tests {
                 f64::NAN,
                 f64::INFINITY,
                 1e308,
+                // From a t a rounding error before the FMU's time, a step that ends before it.
+                1e-14,
             ] {
                 steps.push((t, h));
             }

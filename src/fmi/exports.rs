@@ -11,12 +11,12 @@ use fmi_sys::fmi2::{
 };
 
 use super::component::{
-    Component, HotBody, OnSlave, arrays, arrays_mut, guard, hot_path, in_full, slice,
-    unless_logging_events,
+    Component, HotBody, guard, hot_path, in_full, slice, unless_logging_events,
 };
 use super::logger::{Callback, Logger, c_string};
 use super::names::{FmiVersion, fmi2_name};
 use super::one_value::{GetOne, SetOne, one_or_several};
+use super::several_values::{GetSeveral, SetSeveral};
 use super::states;
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::{Slave, StepEvent};
@@ -237,25 +237,6 @@ macro_rules! get_set {
             nvr: usize,
             value: *mut $c_type,
         ) -> fmi2Status {
-            #[derive(Clone, Copy)]
-            struct Arrays {
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *mut $c_type,
-            }
-            impl OnSlave for Arrays {
-                #[inline(always)]
-                fn on(self, slave: &mut Slave) -> ValveResult<()> {
-                    // SAFETY: the master passes arrays of nvr elements.
-                    let Some((vrs, out)) = (unsafe { arrays_mut(self.vr, self.value, self.nvr) })
-                    else {
-                        return Err(Refusal::NullArgument {
-                            what: "vr or value",
-                        });
-                    };
-                    $slave_get(slave, vrs, out)
-                }
-            }
             #[inline(always)]
             fn one(vr: *const fmi2ValueReference, value: *mut $c_type) -> impl HotBody {
                 GetOne {
@@ -284,7 +265,15 @@ macro_rules! get_set {
                 nvr: usize,
                 value: *mut $c_type,
             ) -> fmi2Status {
-                hot_path(c, $get_call, Arrays { vr, nvr, value })
+                let several = GetSeveral {
+                    vr,
+                    nvr,
+                    value,
+                    values: nvr,
+                    null: "vr or value",
+                    get: $slave_get,
+                };
+                hot_path(c, $get_call, several)
             }
             one_or_several(
                 c,
@@ -305,25 +294,6 @@ macro_rules! get_set {
             nvr: usize,
             value: *const $c_type,
         ) -> fmi2Status {
-            #[derive(Clone, Copy)]
-            struct Arrays {
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *const $c_type,
-            }
-            impl OnSlave for Arrays {
-                #[inline(always)]
-                fn on(self, slave: &mut Slave) -> ValveResult<()> {
-                    // SAFETY: the master passes arrays of nvr elements.
-                    let Some((vrs, input)) = (unsafe { arrays(self.vr, self.value, self.nvr) })
-                    else {
-                        return Err(Refusal::NullArgument {
-                            what: "vr or value",
-                        });
-                    };
-                    $slave_set(slave, vrs, input)
-                }
-            }
             #[inline(always)]
             fn one(vr: *const fmi2ValueReference, value: *const $c_type) -> impl HotBody {
                 SetOne {
@@ -352,7 +322,15 @@ macro_rules! get_set {
                 nvr: usize,
                 value: *const $c_type,
             ) -> fmi2Status {
-                hot_path(c, $set_call, Arrays { vr, nvr, value })
+                let several = SetSeveral {
+                    vr,
+                    nvr,
+                    value,
+                    values: nvr,
+                    null: "vr or value",
+                    set: $slave_set,
+                };
+                hot_path(c, $set_call, several)
             }
             one_or_several(
                 c,

@@ -9,4 +9,5 @@ mod logger;
 mod model_exchange;
 mod names;
 mod one_value;
+mod several_values;
 mod states;

@@ -8,10 +8,9 @@ use fmi_sys::fmi3::{
     fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3ValueReference,
 };
 
-use crate::fmi::component::{
-    HotBody, OnSlave, arrays, arrays_mut, hot_path, in_full, outside_the_table,
-};
+use crate::fmi::component::{HotBody, hot_path, in_full, outside_the_table};
 use crate::fmi::one_value::{GetOne, SetOne, one_or_several};
+use crate::fmi::several_values::{GetSeveral, SetSeveral};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::Call;
@@ -44,32 +43,6 @@ macro_rules! get_set {
             values: *mut $c_type,
             n_values: usize,
         ) -> fmi3Status {
-            #[derive(Clone, Copy)]
-            struct Arrays {
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                value: *mut $c_type,
-                n_values: usize,
-            }
-            impl OnSlave for Arrays {
-                #[inline(always)]
-                fn on(self, slave: &mut Slave) -> ValveResult<()> {
-                    if self.n_values != self.nvr {
-                        return Err(Refusal::ValueCount {
-                            vrs: self.nvr,
-                            values: self.n_values,
-                        });
-                    }
-                    // SAFETY: the master passes arrays of nvr elements.
-                    let Some((vrs, out)) = (unsafe { arrays_mut(self.vr, self.value, self.nvr) })
-                    else {
-                        return Err(Refusal::NullArgument {
-                            what: "valueReferences or values",
-                        });
-                    };
-                    $slave_get(slave, vrs, out)
-                }
-            }
             #[inline(always)]
             fn one(
                 vr: *const fmi3ValueReference,
@@ -104,11 +77,13 @@ macro_rules! get_set {
                 value: *mut $c_type,
                 n_values: usize,
             ) -> fmi3Status {
-                let several = Arrays {
+                let several = GetSeveral {
                     vr,
                     nvr,
                     value,
-                    n_values,
+                    values: n_values,
+                    null: "valueReferences or values",
+                    get: $slave_get,
                 };
                 hot_path(instance, $get_call, several)
             }
@@ -140,32 +115,6 @@ macro_rules! get_set {
             values: *const $c_type,
             n_values: usize,
         ) -> fmi3Status {
-            #[derive(Clone, Copy)]
-            struct Arrays {
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                value: *const $c_type,
-                n_values: usize,
-            }
-            impl OnSlave for Arrays {
-                #[inline(always)]
-                fn on(self, slave: &mut Slave) -> ValveResult<()> {
-                    if self.n_values != self.nvr {
-                        return Err(Refusal::ValueCount {
-                            vrs: self.nvr,
-                            values: self.n_values,
-                        });
-                    }
-                    // SAFETY: the master passes arrays of nvr elements.
-                    let Some((vrs, input)) = (unsafe { arrays(self.vr, self.value, self.nvr) })
-                    else {
-                        return Err(Refusal::NullArgument {
-                            what: "valueReferences or values",
-                        });
-                    };
-                    $slave_set(slave, vrs, input)
-                }
-            }
             #[inline(always)]
             fn one(
                 vr: *const fmi3ValueReference,
@@ -200,11 +149,13 @@ macro_rules! get_set {
                 value: *const $c_type,
                 n_values: usize,
             ) -> fmi3Status {
-                let several = Arrays {
+                let several = SetSeveral {
                     vr,
                     nvr,
                     value,
-                    n_values,
+                    values: n_values,
+                    null: "valueReferences or values",
+                    set: $slave_set,
                 };
                 hot_path(instance, $set_call, several)
             }

@@ -1,0 +1,71 @@
+//! Get and set calls of any number of values: the body both FMI versions run for them (out of
+//! line: masters mostly pass one value, which `one_value` serves).
+
+use super::component::{OnSlave, arrays, arrays_mut};
+use crate::refusal::{Refusal, ValveResult};
+use crate::slave::Slave;
+
+/// A getter of `nvr` values: `values` is the count the master gave for `value` (FMI 3.0 passes
+/// it; FMI 2.0's is `nvr`), `null` names the arguments in the message for a NULL array.
+#[derive(Clone, Copy)]
+pub struct GetSeveral<T: Copy, F: Copy> {
+    pub vr: *const u32,
+    pub nvr: usize,
+    pub value: *mut T,
+    pub values: usize,
+    pub null: &'static str,
+    pub get: F,
+}
+
+impl<T, F> OnSlave for GetSeveral<T, F>
+where
+    T: Copy,
+    F: Copy + Fn(&Slave, &[u32], &mut [T]) -> ValveResult<()>,
+{
+    #[inline(always)]
+    fn on(self, slave: &mut Slave) -> ValveResult<()> {
+        if self.values != self.nvr {
+            return Err(Refusal::ValueCount {
+                vrs: self.nvr,
+                values: self.values,
+            });
+        }
+        // SAFETY: the master passes arrays of nvr elements.
+        let Some((vrs, out)) = (unsafe { arrays_mut(self.vr, self.value, self.nvr) }) else {
+            return Err(Refusal::NullArgument { what: self.null });
+        };
+        (self.get)(slave, vrs, out)
+    }
+}
+
+/// A setter of `nvr` values, as [`GetSeveral`].
+#[derive(Clone, Copy)]
+pub struct SetSeveral<T: Copy, F: Copy> {
+    pub vr: *const u32,
+    pub nvr: usize,
+    pub value: *const T,
+    pub values: usize,
+    pub null: &'static str,
+    pub set: F,
+}
+
+impl<T, F> OnSlave for SetSeveral<T, F>
+where
+    T: Copy,
+    F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>,
+{
+    #[inline(always)]
+    fn on(self, slave: &mut Slave) -> ValveResult<()> {
+        if self.values != self.nvr {
+            return Err(Refusal::ValueCount {
+                vrs: self.nvr,
+                values: self.values,
+            });
+        }
+        // SAFETY: the master passes arrays of nvr elements.
+        let Some((vrs, input)) = (unsafe { arrays(self.vr, self.value, self.nvr) }) else {
+            return Err(Refusal::NullArgument { what: self.null });
+        };
+        (self.set)(slave, vrs, input)
+    }
+}

@@ -196,6 +196,8 @@ impl SampleCache {
                 self.at_next = self.at_following;
                 self.at_following = (next + 2) as f64 * self.ts;
             } else {
+                // 2^51 instants on: out of line, so the usual step falls through.
+                std::hint::cold_path();
                 self.go_on_from(next + 1, to);
             }
             return Some(Some(next));

@@ -520,10 +520,14 @@ impl Slave {
     fn output(&self) -> Output {
         match &self.running {
             Some(running) => running.output(),
-            None => Output {
-                mv: self.op.clamp(0.0, 100.0),
-                stuck: true,
-            },
+            None => {
+                // Read once or twice an experiment: the running valve's read falls through.
+                std::hint::cold_path();
+                Output {
+                    mv: self.op.clamp(0.0, 100.0),
+                    stuck: true,
+                }
+            }
         }
     }
 
@@ -715,7 +719,11 @@ impl Slave {
         }
         // A master that adds up its steps passes exactly the time the last step ended at: one
         // compare settles that, and the tolerance is worked out only for any other t.
-        let on_time = t == self.time || (t - self.time).abs() <= time_tolerance(self.time);
+        // Out of line: the usual master's t falls through to the next check.
+        let on_time = t == self.time || {
+            std::hint::cold_path();
+            (t - self.time).abs() <= time_tolerance(self.time)
+        };
         if !on_time {
             return Err(Refusal::OffTime { t, time: self.time });
         }

@@ -251,8 +251,11 @@ impl Call {
             Self::ExitInitializationMode => state == InitializationMode,
             Self::Terminate => running,
             Self::DoStep => state == StepComplete,
+            // Every state but these two: running, InitializationMode, Terminated and Error.
+            // Said so, it is one range compare on every get (listed, LLVM made it two and a
+            // bit test); a test holds it to the list.
             Self::GetReal | Self::GetInteger | Self::GetBoolean | Self::GetString => {
-                running || matches!(state, InitializationMode | Terminated | Error)
+                !matches!(state, Instantiated | Fatal)
             }
             Self::GetDirectionalDerivative => {
                 running || matches!(state, InitializationMode | Terminated)
@@ -342,6 +345,35 @@ mod tests {
             Call::Terminate,
         ] {
             assert!(!call.allowed_in(e), "{call:?}");
+        }
+    }
+
+    /// The gets' short form against FMI 2.0's list (section 3.2.3: initialisation, between
+    /// steps and events, terminated, error).
+    #[test]
+    fn values_may_be_read_in_exactly_the_listed_states() {
+        use MachineState::*;
+        let listed = [
+            InitializationMode,
+            StepComplete,
+            EventMode,
+            ContinuousTimeMode,
+            Terminated,
+            Error,
+        ];
+        for call in [
+            Call::GetReal,
+            Call::GetInteger,
+            Call::GetBoolean,
+            Call::GetString,
+        ] {
+            for state in MachineState::ALL {
+                assert_eq!(
+                    call.allowed_in(state),
+                    listed.contains(&state),
+                    "{call:?} in {state:?}"
+                );
+            }
         }
     }
 

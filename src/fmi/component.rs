@@ -14,8 +14,11 @@ use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::{Call, Interface};
 
-/// Marks live instances, so a stale or foreign pointer is refused instead of used.
-const COMPONENT_MAGIC: u64 = 0x5354_4943_5449_4f4e; // "STICTION"
+/// Marks live instances, so a stale or foreign pointer is refused instead of used. Its upper
+/// half is zero so that x86-64 compares all 64 bits with one instruction (an immediate is 32
+/// bits, sign-extended): every call checks it.
+const COMPONENT_MAGIC: u64 = u64::from_le_bytes(*b"STIC\0\0\0\0");
+const _: () = assert!(COMPONENT_MAGIC as i32 as u64 == COMPONENT_MAGIC);
 
 #[repr(C)]
 pub struct Component {

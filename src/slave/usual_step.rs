@@ -84,6 +84,8 @@ impl Slave {
             return false;
         };
         let Some(running) = self.running.as_mut() else {
+            // Settled slaves run (this only keeps the step safe): the sample falls through.
+            std::hint::cold_path();
             return false;
         };
         if let Some(time) = sample {

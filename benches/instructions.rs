@@ -2,7 +2,9 @@
 //! fmu3_ts_default|fmu_me_event N` runs
 //! N samples of that loop (`benches/sample_loop.rs`) and nothing else worth counting.
 //! `scripts/bench.sh` runs it under `valgrind --tool=callgrind` for two N and takes the
-//! difference over the difference of N, so that loading and set-up cancel out.
+//! difference over the difference of N, so that loading and set-up cancel out. With a third
+//! argument `timed` it prints the loop's own nanoseconds per sample (for
+//! `python/bench/interleaved.py`, which runs the loops in turn on a noisy machine).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -16,10 +18,11 @@ use sample_loop::{FMU_NAMES, Sample3Loop, SampleLoop, Sampler, op_table};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    let timed = args.get(3).is_some_and(|a| a == "timed");
     let (Some(which), Some(n)) = (args.get(1), args.get(2).and_then(|n| n.parse::<u64>().ok()))
     else {
         eprintln!(
-            "usage: instructions floor|fmu_ts_0|fmu_ts_default|fmu3_ts_0|fmu3_ts_default|fmu_me_event N"
+            "usage: instructions floor|fmu_ts_0|fmu_ts_default|fmu3_ts_0|fmu3_ts_default|fmu_me_event N [timed]"
         );
         std::process::exit(2);
     };
@@ -29,7 +32,7 @@ fn main() {
     let fmu3 = common::fmi3::load3_from(&shipped);
     // Each arm runs its loop through `run`, monomorphised: the count holds no dynamic call.
     match which.as_str() {
-        "floor" => run(&sample_loop::floor(&library_path(), 0.01), n),
+        "floor" => run(timed, &sample_loop::floor(&library_path(), 0.01), n),
         "fmu_me_event" => {
             let valve = Instance::model_exchange(&fmu, "instructions-me", 4.0, 3.0, 1, 50.0);
             valve
@@ -40,7 +43,11 @@ fn main() {
                 fmu.fmi2EnterContinuousTimeMode(valve.c);
                 let component = valve.c;
                 std::mem::forget(valve);
-                run(&sample_loop::EventLoop::new(&shipped, component, 0.01), n)
+                run(
+                    timed,
+                    &sample_loop::EventLoop::new(&shipped, component, 0.01),
+                    n,
+                )
             }
         }
         "fmu3_ts_0" | "fmu3_ts_default" => {
@@ -61,7 +68,11 @@ fn main() {
             let instance = valve.c;
             std::mem::forget(valve);
             // SAFETY: an FMI 3.0 instance of the shipped library.
-            run(&unsafe { Sample3Loop::new(&shipped, instance, 0.01) }, n)
+            run(
+                timed,
+                &unsafe { Sample3Loop::new(&shipped, instance, 0.01) },
+                n,
+            )
         }
         "fmu_ts_0" | "fmu_ts_default" => {
             let ts = if which == "fmu_ts_0" { 0.0 } else { 0.01 };
@@ -75,7 +86,7 @@ fn main() {
                     valve.c,
                     (OP, MV, 0.01),
                 );
-                run(&fmu_loop, n)
+                run(timed, &fmu_loop, n)
             }
         }
         other => {
@@ -85,12 +96,18 @@ fn main() {
     }
 }
 
-/// N samples of one loop, and nothing else worth counting.
-fn run(sample_loop: &impl Sampler, n: u64) {
+/// N samples of one loop, and nothing else worth counting; timed, it prints the loop's
+/// nanoseconds per sample (the clock is read twice, outside the loop).
+fn run(timed: bool, sample_loop: &impl Sampler, n: u64) {
     let ops = op_table();
     let mut sum = 0.0;
+    let start = std::time::Instant::now();
     for k in 0..n {
         sum += sample_loop.sample(k, ops[k as usize % ops.len()]);
     }
+    let elapsed = start.elapsed();
     black_box(sum);
+    if timed {
+        println!("{}", elapsed.as_nanos() as f64 / n.max(1) as f64);
+    }
 }

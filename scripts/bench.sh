@@ -18,6 +18,8 @@ command -v valgrind >/dev/null || {
   apt-get update -qq && apt-get install -y -qq valgrind >/dev/null
 }
 .venv/bin/python python/bench/instructions.py
+# The same loops timed in turn, for a machine too noisy for criterion's one long run.
+.venv/bin/python python/bench/interleaved.py
 cargo bench --bench instances | tail -1 > target/bench/instances.json
 .venv/bin/python python/bench/fmpy_isa.py
 .venv/bin/python python/bench/simulate_speed.py

@@ -1,5 +1,5 @@
-"""Collects the benchmark figures (criterion estimates, the instance harness, the fmpy run)
-into target/bench/summary.md, the table the README shows.
+"""Collects the benchmark figures (criterion estimates, the interleaved timings, the instance
+harness, the fmpy run) into target/bench/summary.md, the table the README shows.
 
     bash scripts/bench.sh   # runs everything, then this
 """
@@ -85,6 +85,14 @@ def main():
            f"(peak {run['worker_peak_rss_mb']:.0f} MB); cluster start "
            f"{run['cluster_start_seconds']:.1f} s apart")
           for run in sweep["runs"]),
+    ]
+    interleaved = json.loads((OUT / "interleaved.json").read_text())
+    rows += [
+        (f"`{loop}`, the least of {interleaved['rounds']} interleaved runs of "
+         f"{interleaved['samples_per_run']:,} samples (one core)", f"{f['least']:.1f} ns",
+         f"{f['ratio_least']:.2f}x the floor; third least {f['ratio_third_least']:.2f}x, "
+         f"median {f['ratio_median']:.2f}x")
+        for loop, f in interleaved["loops"].items()
     ]
     lines = ["| what | figure | note |", "|---|---|---|"]
     lines += [f"| {what} | {figure} | {note} |" for what, figure, note in rows]

@@ -718,8 +718,7 @@ impl Slave {
             return Err(Refusal::StepSize { h });
         }
         // A master that adds up its steps passes exactly the time the last step ended at: one
-        // compare settles that, and the tolerance is worked out only for any other t.
-        // Out of line: the usual master's t falls through to the next check.
+        // compare settles that and falls through; any other t gets the tolerance, out of line.
         let on_time = t == self.time || {
             std::hint::cold_path();
             (t - self.time).abs() <= time_tolerance(self.time)
@@ -784,8 +783,8 @@ impl Slave {
         }
     }
 
-    /// A step's end: the new time, and the input derivative used up. (`sampled_until` is
-    /// Model Exchange's: a step has taken its instants by the sample cache.)
+    /// A step's end: the new time, and the input derivative used up. `sampled_until` is left
+    /// to Model Exchange: a step's instants are counted by the sample cache.
     #[inline(always)]
     fn end_step(&mut self, end: f64) {
         self.time = end;

@@ -353,14 +353,10 @@ mod tests {
     #[test]
     fn values_may_be_read_in_exactly_the_listed_states() {
         use MachineState::*;
-        let listed = [
-            InitializationMode,
-            StepComplete,
-            EventMode,
-            ContinuousTimeMode,
-            Terminated,
-            Error,
-        ];
+        let listed = |state| {
+            let running = matches!(state, StepComplete | EventMode | ContinuousTimeMode);
+            running || matches!(state, InitializationMode | Terminated | Error)
+        };
         for call in [
             Call::GetReal,
             Call::GetInteger,
@@ -370,7 +366,7 @@ mod tests {
             for state in MachineState::ALL {
                 assert_eq!(
                     call.allowed_in(state),
-                    listed.contains(&state),
+                    listed(state),
                     "{call:?} in {state:?}"
                 );
             }

@@ -24,12 +24,7 @@ where
 {
     #[inline(always)]
     fn on(self, slave: &mut Slave) -> ValveResult<()> {
-        if self.values != self.nvr {
-            return Err(Refusal::ValueCount {
-                vrs: self.nvr,
-                values: self.values,
-            });
-        }
+        as_many_values_as_references(self.nvr, self.values)?;
         // SAFETY: the master passes arrays of nvr elements.
         let Some((vrs, out)) = (unsafe { arrays_mut(self.vr, self.value, self.nvr) }) else {
             return Err(Refusal::NullArgument { what: self.null });
@@ -56,16 +51,23 @@ where
 {
     #[inline(always)]
     fn on(self, slave: &mut Slave) -> ValveResult<()> {
-        if self.values != self.nvr {
-            return Err(Refusal::ValueCount {
-                vrs: self.nvr,
-                values: self.values,
-            });
-        }
+        as_many_values_as_references(self.nvr, self.values)?;
         // SAFETY: the master passes arrays of nvr elements.
         let Some((vrs, input)) = (unsafe { arrays(self.vr, self.value, self.nvr) }) else {
             return Err(Refusal::NullArgument { what: self.null });
         };
         (self.set)(slave, vrs, input)
     }
+}
+
+/// FMI 3.0 passes the count of values beside the count of references: they must agree.
+#[inline(always)]
+fn as_many_values_as_references(references: usize, values: usize) -> ValveResult<()> {
+    if values != references {
+        return Err(Refusal::ValueCount {
+            vrs: references,
+            values,
+        });
+    }
+    Ok(())
 }

@@ -15,10 +15,10 @@ mod model_exchange;
 mod stop_time;
 mod usual_step;
 
-pub use stop_time::StopTime;
+pub(crate) use stop_time::StopTime;
 
 pub use model_exchange::EventInfo;
-pub use usual_step::UsualStep;
+pub(crate) use usual_step::UsualStep;
 
 use crate::refusal::{Refusal, ValveResult};
 

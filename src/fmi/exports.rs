@@ -15,8 +15,8 @@ use super::component::{
 };
 use super::logger::{Callback, Logger, c_string};
 use super::names::{FmiVersion, fmi2_name};
-use super::one_value::{GetOne, SetOne, one_or_several};
-use super::several_values::{GetSeveral, SetSeveral};
+use super::one_value::{GetOne, SetOne, get_set_pair, one_or_several};
+use super::several_values::Several;
 use super::states;
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::{Slave, StepEvent};
@@ -223,29 +223,30 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// Generates the typed get and set entry points: check the arrays, call the slave with the C
-/// arrays themselves (no copy, no allocation: masters make these calls every step).
-macro_rules! get_set {
-    ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
-     $slave_get:path, $slave_set:path, $usual_get:expr, $usual_set:expr) => {
+/// The FMI 2.0 get or set entry point of one type (see [`get_set_pair`]): check the arrays,
+/// call the slave with the C arrays themselves (no copy, no allocation: masters make these
+/// calls every step).
+macro_rules! values_entry {
+    ($name:ident, $values:ty, $call:expr, $one:ident, $field:ident,
+     $access:path, $usual:expr) => {
         /// # Safety
         /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $get(
+        pub unsafe extern "C" fn $name(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
             nvr: usize,
-            value: *mut $c_type,
+            value: $values,
         ) -> fmi2Status {
             #[inline(always)]
-            fn one(vr: *const fmi2ValueReference, value: *mut $c_type) -> impl HotBody {
-                GetOne {
+            fn one(vr: *const fmi2ValueReference, value: $values) -> impl HotBody {
+                $one {
                     vr,
                     value,
                     values: 1,
                     null: "vr or value",
-                    get: $slave_get,
-                    usual: $usual_get,
+                    $field: $access,
+                    usual: $usual,
                 }
             }
             /// The call of one value in full, out of line.
@@ -253,9 +254,9 @@ macro_rules! get_set {
             extern "C" fn one_in_full(
                 c: fmi2Component,
                 vr: *const fmi2ValueReference,
-                value: *mut $c_type,
+                value: $values,
             ) -> fmi2Status {
-                in_full(c, $get_call, one(vr, value))
+                in_full(c, $call, one(vr, value))
             }
             /// The call of several values, out of line.
             #[inline(never)]
@@ -263,78 +264,21 @@ macro_rules! get_set {
                 c: fmi2Component,
                 vr: *const fmi2ValueReference,
                 nvr: usize,
-                value: *mut $c_type,
+                value: $values,
             ) -> fmi2Status {
-                let several = GetSeveral {
+                let several = Several {
                     vr,
                     nvr,
                     value,
                     values: nvr,
                     null: "vr or value",
-                    get: $slave_get,
+                    access: $access,
                 };
-                hot_path(c, $get_call, several)
+                hot_path(c, $call, several)
             }
             one_or_several(
                 c,
-                $get_call,
-                nvr,
-                one(vr, value),
-                || several(c, vr, nvr, value),
-                || one_in_full(c, vr, value),
-            )
-        }
-
-        /// # Safety
-        /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $set(
-            c: fmi2Component,
-            vr: *const fmi2ValueReference,
-            nvr: usize,
-            value: *const $c_type,
-        ) -> fmi2Status {
-            #[inline(always)]
-            fn one(vr: *const fmi2ValueReference, value: *const $c_type) -> impl HotBody {
-                SetOne {
-                    vr,
-                    value,
-                    values: 1,
-                    null: "vr or value",
-                    set: $slave_set,
-                    usual: $usual_set,
-                }
-            }
-            /// The call of one value in full, out of line.
-            #[inline(never)]
-            extern "C" fn one_in_full(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                value: *const $c_type,
-            ) -> fmi2Status {
-                in_full(c, $set_call, one(vr, value))
-            }
-            /// The call of several values, out of line.
-            #[inline(never)]
-            extern "C" fn several(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *const $c_type,
-            ) -> fmi2Status {
-                let several = SetSeveral {
-                    vr,
-                    nvr,
-                    value,
-                    values: nvr,
-                    null: "vr or value",
-                    set: $slave_set,
-                };
-                hot_path(c, $set_call, several)
-            }
-            one_or_several(
-                c,
-                $set_call,
+                $call,
                 nvr,
                 one(vr, value),
                 || several(c, vr, nvr, value),
@@ -344,7 +288,8 @@ macro_rules! get_set {
     };
 }
 
-get_set!(
+get_set_pair!(
+    values_entry,
     fmi2GetReal,
     fmi2SetReal,
     fmi2Real,
@@ -355,7 +300,8 @@ get_set!(
     Slave::usual_real,
     Slave::usual_set_real
 );
-get_set!(
+get_set_pair!(
+    values_entry,
     fmi2GetInteger,
     fmi2SetInteger,
     fmi2Integer,
@@ -366,7 +312,8 @@ get_set!(
     Slave::no_usual,
     Slave::no_usual_set
 );
-get_set!(
+get_set_pair!(
+    values_entry,
     fmi2GetBoolean,
     fmi2SetBoolean,
     fmi2Boolean,

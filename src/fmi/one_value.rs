@@ -139,3 +139,31 @@ pub fn one_or_several(
     }
     hot_path_else(c, call, one, one_in_full)
 }
+
+/// A get and a set of one type, from an FMI version's entry-point macro `$entry` (which writes
+/// the C signature and runs `Several` for several values): the get with `GetOne` on a `*mut`
+/// array and the slave's getter, the set with `SetOne` on a `*const` array and its setter.
+macro_rules! get_set_pair {
+    ($entry:ident, $get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
+     $slave_get:path, $slave_set:path, $usual_get:expr, $usual_set:expr) => {
+        $entry!(
+            $get,
+            *mut $c_type,
+            $get_call,
+            GetOne,
+            get,
+            $slave_get,
+            $usual_get
+        );
+        $entry!(
+            $set,
+            *const $c_type,
+            $set_call,
+            SetOne,
+            set,
+            $slave_set,
+            $usual_set
+        );
+    };
+}
+pub(crate) use get_set_pair;

@@ -5,19 +5,20 @@ use super::component::{OnSlave, arrays, arrays_mut};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 
-/// A getter of `nvr` values: `values` is the count the master gave for `value` (FMI 3.0 passes
-/// it; FMI 2.0's is `nvr`), `null` names the arguments in the message for a NULL array.
+/// A get (`value: *mut T`, `access` the slave's getter) or a set (`*const T`, its setter) of
+/// `nvr` values: `values` is the count the master gave for `value` (FMI 3.0 passes it; FMI
+/// 2.0's is `nvr`), `null` names the arguments in the message for a NULL array.
 #[derive(Clone, Copy)]
-pub struct GetSeveral<T: Copy, F: Copy> {
+pub struct Several<V: Copy, F: Copy> {
     pub vr: *const u32,
     pub nvr: usize,
-    pub value: *mut T,
+    pub value: V,
     pub values: usize,
     pub null: &'static str,
-    pub get: F,
+    pub access: F,
 }
 
-impl<T, F> OnSlave for GetSeveral<T, F>
+impl<T, F> OnSlave for Several<*mut T, F>
 where
     T: Copy,
     F: Copy + Fn(&Slave, &[u32], &mut [T]) -> ValveResult<()>,
@@ -29,22 +30,11 @@ where
         let Some((vrs, out)) = (unsafe { arrays_mut(self.vr, self.value, self.nvr) }) else {
             return Err(Refusal::NullArgument { what: self.null });
         };
-        (self.get)(slave, vrs, out)
+        (self.access)(slave, vrs, out)
     }
 }
 
-/// A setter of `nvr` values, as [`GetSeveral`].
-#[derive(Clone, Copy)]
-pub struct SetSeveral<T: Copy, F: Copy> {
-    pub vr: *const u32,
-    pub nvr: usize,
-    pub value: *const T,
-    pub values: usize,
-    pub null: &'static str,
-    pub set: F,
-}
-
-impl<T, F> OnSlave for SetSeveral<T, F>
+impl<T, F> OnSlave for Several<*const T, F>
 where
     T: Copy,
     F: Copy + Fn(&mut Slave, &[u32], &[T]) -> ValveResult<()>,
@@ -56,7 +46,7 @@ where
         let Some((vrs, input)) = (unsafe { arrays(self.vr, self.value, self.nvr) }) else {
             return Err(Refusal::NullArgument { what: self.null });
         };
-        (self.set)(slave, vrs, input)
+        (self.access)(slave, vrs, input)
     }
 }
 

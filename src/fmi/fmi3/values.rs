@@ -9,8 +9,8 @@ use fmi_sys::fmi3::{
 };
 
 use crate::fmi::component::{HotBody, hot_path, in_full, outside_the_table};
-use crate::fmi::one_value::{GetOne, SetOne, one_or_several};
-use crate::fmi::several_values::{GetSeveral, SetSeveral};
+use crate::fmi::one_value::{GetOne, SetOne, get_set_pair, one_or_several};
+use crate::fmi::several_values::Several;
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::Call;
@@ -29,33 +29,30 @@ fn set_float64s(slave: &mut Slave, vrs: &[u32], values: &[f64]) -> ValveResult<(
         })
 }
 
-/// Generates a typed FMI 3.0 get and set pair on the core's accessors, on the hot path.
-macro_rules! get_set {
-    ($get:ident, $set:ident, $c_type:ty, $get_call:expr, $set_call:expr,
-     $slave_get:path, $slave_set:path, $usual_get:expr, $usual_set:expr) => {
+/// The FMI 3.0 get or set entry point of one type on the core's accessors, on the hot path
+/// (see [`get_set_pair`]).
+macro_rules! values_entry {
+    ($name:ident, $values:ty, $call:expr, $one:ident, $field:ident,
+     $access:path, $usual:expr) => {
         /// # Safety
         /// Arrays of `n_value_references` and `n_values` elements, or NULL when empty.
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $get(
+        pub unsafe extern "C" fn $name(
             instance: fmi3Instance,
             value_references: *const fmi3ValueReference,
             n_value_references: usize,
-            values: *mut $c_type,
+            values: $values,
             n_values: usize,
         ) -> fmi3Status {
             #[inline(always)]
-            fn one(
-                vr: *const fmi3ValueReference,
-                value: *mut $c_type,
-                values: usize,
-            ) -> impl HotBody {
-                GetOne {
+            fn one(vr: *const fmi3ValueReference, value: $values, values: usize) -> impl HotBody {
+                $one {
                     vr,
                     value,
                     values,
                     null: "valueReferences or values",
-                    get: $slave_get,
-                    usual: $usual_get,
+                    $field: $access,
+                    usual: $usual,
                 }
             }
             /// The call of one value in full, out of line.
@@ -63,10 +60,10 @@ macro_rules! get_set {
             extern "C" fn one_in_full(
                 instance: fmi3Instance,
                 vr: *const fmi3ValueReference,
-                value: *mut $c_type,
+                value: $values,
                 values: usize,
             ) -> fmi3Status {
-                in_full(instance, $get_call, one(vr, value, values))
+                in_full(instance, $call, one(vr, value, values))
             }
             /// The call of several values, out of line.
             #[inline(never)]
@@ -74,94 +71,22 @@ macro_rules! get_set {
                 instance: fmi3Instance,
                 vr: *const fmi3ValueReference,
                 nvr: usize,
-                value: *mut $c_type,
+                value: $values,
                 n_values: usize,
             ) -> fmi3Status {
-                let several = GetSeveral {
+                let several = Several {
                     vr,
                     nvr,
                     value,
                     values: n_values,
                     null: "valueReferences or values",
-                    get: $slave_get,
+                    access: $access,
                 };
-                hot_path(instance, $get_call, several)
+                hot_path(instance, $call, several)
             }
             one_or_several(
                 instance,
-                $get_call,
-                n_value_references,
-                one(value_references, values, n_values),
-                || {
-                    several(
-                        instance,
-                        value_references,
-                        n_value_references,
-                        values,
-                        n_values,
-                    )
-                },
-                || one_in_full(instance, value_references, values, n_values),
-            )
-        }
-
-        /// # Safety
-        /// Arrays of `n_value_references` and `n_values` elements, or NULL when empty.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $set(
-            instance: fmi3Instance,
-            value_references: *const fmi3ValueReference,
-            n_value_references: usize,
-            values: *const $c_type,
-            n_values: usize,
-        ) -> fmi3Status {
-            #[inline(always)]
-            fn one(
-                vr: *const fmi3ValueReference,
-                value: *const $c_type,
-                values: usize,
-            ) -> impl HotBody {
-                SetOne {
-                    vr,
-                    value,
-                    values,
-                    null: "valueReferences or values",
-                    set: $slave_set,
-                    usual: $usual_set,
-                }
-            }
-            /// The call of one value in full, out of line.
-            #[inline(never)]
-            extern "C" fn one_in_full(
-                instance: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                value: *const $c_type,
-                values: usize,
-            ) -> fmi3Status {
-                in_full(instance, $set_call, one(vr, value, values))
-            }
-            /// The call of several values, out of line.
-            #[inline(never)]
-            extern "C" fn several(
-                instance: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                value: *const $c_type,
-                n_values: usize,
-            ) -> fmi3Status {
-                let several = SetSeveral {
-                    vr,
-                    nvr,
-                    value,
-                    values: n_values,
-                    null: "valueReferences or values",
-                    set: $slave_set,
-                };
-                hot_path(instance, $set_call, several)
-            }
-            one_or_several(
-                instance,
-                $set_call,
+                $call,
                 n_value_references,
                 one(value_references, values, n_values),
                 || {
@@ -179,7 +104,8 @@ macro_rules! get_set {
     };
 }
 
-get_set!(
+get_set_pair!(
+    values_entry,
     fmi3GetFloat64,
     fmi3SetFloat64,
     fmi3Float64,
@@ -190,7 +116,8 @@ get_set!(
     Slave::usual_real,
     Slave::usual_set_real
 );
-get_set!(
+get_set_pair!(
+    values_entry,
     fmi3GetInt32,
     fmi3SetInt32,
     fmi3Int32,
@@ -201,7 +128,8 @@ get_set!(
     Slave::no_usual,
     Slave::no_usual_set
 );
-get_set!(
+get_set_pair!(
+    values_entry,
     fmi3GetBoolean,
     fmi3SetBoolean,
     fmi3Boolean,

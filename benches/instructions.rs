@@ -97,7 +97,9 @@ fn main() {
 }
 
 /// N samples of one loop, and nothing else worth counting; timed, it prints the loop's
-/// nanoseconds per sample (the clock is read twice, outside the loop).
+/// nanoseconds per sample. Inlined into its caller, as the loop was before it was timed: out of
+/// line it reloads the loop's fields, two instructions a sample more.
+#[inline(always)]
 fn run(timed: bool, sample_loop: &impl Sampler, n: u64) {
     let ops = op_table();
     let mut sum = 0.0;

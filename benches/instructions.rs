@@ -1,4 +1,4 @@
-//! Instructions per sample, for callgrind: `instructions floor|fmu_ts_0|fmu_ts_default|fmu3_ts_0|
+//! Instructions per sample, for callgrind: `instructions floor|checked_floor_ts_0|checked_floor_ts_default|fmu_ts_0|fmu_ts_default|fmu3_ts_0|
 //! fmu3_ts_default|fmu_me_event N` runs
 //! N samples of that loop (`benches/sample_loop.rs`) and nothing else worth counting.
 //! `scripts/bench.sh` runs it under `valgrind --tool=callgrind` for two N and takes the
@@ -22,7 +22,7 @@ fn main() {
     let (Some(which), Some(n)) = (args.get(1), args.get(2).and_then(|n| n.parse::<u64>().ok()))
     else {
         eprintln!(
-            "usage: instructions floor|fmu_ts_0|fmu_ts_default|fmu3_ts_0|fmu3_ts_default|fmu_me_event N [timed]"
+            "usage: instructions floor|checked_floor_ts_0|checked_floor_ts_default|fmu_ts_0|fmu_ts_default|fmu3_ts_0|fmu3_ts_default|fmu_me_event N [timed]"
         );
         std::process::exit(2);
     };
@@ -33,6 +33,10 @@ fn main() {
     // Each arm runs its loop through `run`, monomorphised: the count holds no dynamic call.
     match which.as_str() {
         "floor" => run(timed, &sample_loop::floor(&library_path(), 0.01), n),
+        "checked_floor_ts_0" => run(timed, &sample_loop::checked_floor(&library_path(), 0.0), n),
+        "checked_floor_ts_default" => {
+            run(timed, &sample_loop::checked_floor(&library_path(), 0.01), n)
+        }
         "fmu_me_event" => {
             let valve = Instance::model_exchange(&fmu, "instructions-me", 4.0, 3.0, 1, 50.0);
             valve

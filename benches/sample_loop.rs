@@ -251,6 +251,12 @@ pub fn floor_library(cargo_library: &Path) -> std::path::PathBuf {
 pub const FMU_NAMES: [&str; 3] = ["fmi2SetReal", "fmi2DoStep", "fmi2GetReal"];
 pub const FLOOR_NAMES: [&str; 3] = ["floor_set_real", "floor_do_step", "floor_get_real"];
 pub type FloorNew = unsafe extern "C" fn(f64, f64, f64) -> *mut c_void;
+pub const CHECKED_FLOOR_NAMES: [&str; 3] = [
+    "checked_floor_set_real",
+    "checked_floor_do_step",
+    "checked_floor_get_real",
+];
+pub type CheckedFloorNew = unsafe extern "C" fn(f64, f64, f64, f64) -> *mut c_void;
 
 /// The floor valve (fs = 4, fd = 3, at rest at 50 %) behind its three functions.
 pub fn floor(fmu_library: &Path, h: f64) -> SampleLoop {
@@ -267,5 +273,21 @@ pub fn floor(fmu_library: &Path, h: f64) -> SampleLoop {
         let new = *lib.get::<FloorNew>(b"floor_new").expect("floor_new");
         let component = new(4.0, 3.0, 50.0);
         SampleLoop::new(&path, FLOOR_NAMES, component, (0, 0, h))
+    }
+}
+
+/// The checked floor (`benches/floor/src/checked.rs`: the floor's valve with the checks the FMU
+/// keeps and nothing else), the same valve at sample period `ts`, stepped by h = 0.01.
+pub fn checked_floor(fmu_library: &Path, ts: f64) -> SampleLoop {
+    let path = floor_library(fmu_library);
+    // SAFETY: the floor library exports checked_floor_new with this signature; the valve it
+    // makes is what its three functions take.
+    unsafe {
+        let lib = libloading::Library::new(&path).expect("the floor library loads");
+        let new = *lib
+            .get::<CheckedFloorNew>(b"checked_floor_new")
+            .expect("checked_floor_new");
+        let component = new(4.0, 3.0, 50.0, ts);
+        SampleLoop::new(&path, CHECKED_FLOOR_NAMES, component, (1, 2, 0.01))
     }
 }

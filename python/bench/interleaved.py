@@ -5,7 +5,7 @@ and busy spells. The least, third least and median of each loop are kept, with t
 the floor's. Writes target/bench/interleaved.json for summary.py.
 
     bash scripts/bench.sh                       # builds the harness and runs this
-    .venv/bin/python python/bench/interleaved.py [ROUNDS] [N]
+    .venv/bin/python python/bench/interleaved.py [ROUNDS] [N] [LOOP ...]   # default: all loops
 """
 
 import json
@@ -30,11 +30,14 @@ def timed(binary, loop, n, core):
 def main():
     rounds = int(sys.argv[1]) if len(sys.argv) > 1 else ROUNDS
     n = int(sys.argv[2]) if len(sys.argv) > 2 else N
+    loops = sys.argv[3:] or LOOPS
+    if "floor" not in loops:
+        loops = ["floor", *loops]
     binary = harness()
     core = max(os.sched_getaffinity(0))
-    times = {loop: [] for loop in LOOPS}
+    times = {loop: [] for loop in loops}
     for _ in range(rounds):
-        for loop in LOOPS:
+        for loop in loops:
             times[loop].append(timed(binary, loop, n, core))
     figures = {}
     for loop, ns in times.items():
@@ -50,7 +53,7 @@ def main():
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "interleaved.json").write_text(json.dumps(result, indent=1))
     for loop, f in figures.items():
-        print(f"{loop:16} least {f['least']:6.2f} ns ({f['ratio_least']:.2f}x)  third "
+        print(f"{loop:24} least {f['least']:6.2f} ns ({f['ratio_least']:.2f}x)  third "
               f"{f['third_least']:6.2f} ns ({f['ratio_third_least']:.2f}x)  median "
               f"{f['median']:6.2f} ns ({f['ratio_median']:.2f}x)")
 

@@ -58,6 +58,11 @@ def main():
          f"{instructions['fmu_me_event']:.0f} instructions"),
         ("the floor: the revised model alone behind the same three C functions, same calls",
          f"{floor:.1f} ns", f"1x; {instructions['floor']:.0f} instructions"),
+        *((f"the checked floor, {ts}: the floor's valve with the FMU's checks and nothing else "
+           "(benches/floor/src/checked.rs)", f"{instructions[loop]:.0f} instructions",
+           f"{ratio(loop):.2f}x the floor's instructions; timed in the interleaved rows")
+          for loop, ts in (("checked_floor_ts_0", "Ts = 0"),
+                           ("checked_floor_ts_default", "default Ts, h = Ts"))),
         *((f"`{name}` alone", f"{ns:.1f} ns", "") for name, ns in calls.items()),
         ("an hour at Ts = 0.01 s in one fmi2DoStep, OP held (fixed point)",
          f"{held / 1e3:.2f} µs", "instantiate and initialise included"),

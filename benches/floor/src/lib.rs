@@ -2,7 +2,10 @@
 //! functions with the signatures of fmi2SetReal, fmi2DoStep and fmi2GetReal, built as its own
 //! shared library and called through function pointers exactly as the FMU is. It checks
 //! nothing: whatever the FMU costs beyond it is what the FMU's safety and generality cost.
+//! `checked` is the same valve with the checks the FMU keeps, and nothing else.
 #![allow(unsafe_code)]
+
+mod checked;
 
 use std::ffi::c_void;
 
@@ -18,6 +21,20 @@ struct MinimalValve {
 }
 
 impl MinimalValve {
+    fn at_rest(fs: f64, fd: f64, op: f64) -> Self {
+        let u = op.clamp(0.0, 100.0);
+        Self {
+            fs,
+            fd,
+            op,
+            u_prev: u,
+            x: u,
+            cum_u: 0.0,
+            d_prev: 0.0,
+            slipping: false,
+        }
+    }
+
     fn sample(&mut self) {
         let u = self.op.clamp(0.0, 100.0);
         let du = u - self.u_prev;
@@ -49,17 +66,7 @@ impl MinimalValve {
 /// A valve at rest at `op`.
 #[unsafe(no_mangle)]
 pub extern "C" fn floor_new(fs: f64, fd: f64, op: f64) -> *mut c_void {
-    let u = op.clamp(0.0, 100.0);
-    Box::into_raw(Box::new(MinimalValve {
-        fs,
-        fd,
-        op,
-        u_prev: u,
-        x: u,
-        cum_u: 0.0,
-        d_prev: 0.0,
-        slipping: false,
-    })) as *mut c_void
+    Box::into_raw(Box::new(MinimalValve::at_rest(fs, fd, op))) as *mut c_void
 }
 
 /// # Safety

@@ -272,6 +272,12 @@ impl Valve {
 
     #[inline(always)]
     pub fn sample(&mut self, friction: &Friction, op: f64) -> Output {
+        // The default model by one compare of the tag, the others by the jump table.
+        if let Self::Revised(model) = self {
+            return model.sample(friction, op);
+        }
+        // Without it LLVM folds the compare back into the jump table.
+        std::hint::cold_path();
         with_model!(self, model => model.sample(friction, op))
     }
 

@@ -177,11 +177,25 @@ impl SampleCache {
         if from != self.continues_from {
             return None;
         }
+        self.going_on_from_last_end(to)
+    }
+
+    /// True when the cache's quick answer is for a step from `time` ([`Self::going_on_in_period`]
+    /// would not decline it for where it starts).
+    pub fn continues_from(&self, time: f64) -> bool {
+        self.continues_from == time
+    }
+
+    /// [`Self::going_on_in_period`] for a step its caller knows to start where the last one
+    /// ended ([`Self::continues_from`] was true for its start, and every step since went
+    /// through here or through [`Self::samples`]).
+    #[inline(always)]
+    pub fn going_on_from_last_end(&mut self, to: f64) -> Option<Option<i64>> {
         let limit = to + tolerance_within(to, self.of_ts);
         if limit < self.at_next {
             // Going on from `to` keeps `next` only for a step that ends after it starts (the
             // general answer settles one that goes back).
-            if to < from {
+            if to < self.continues_from {
                 return None;
             }
             self.continues_from = to;
@@ -189,17 +203,16 @@ impl SampleCache {
         }
         if limit < self.at_following {
             let next = self.next;
-            if next + 1 < FAST_COUNT_LIMIT {
-                // The instants around the next index are known but one.
-                self.next = next + 1;
-                self.continues_from = to;
-                self.at_next = self.at_following;
-                self.at_following = (next + 2) as f64 * self.ts;
-            } else {
-                // 2^51 instants on: out of line, so the usual step falls through.
+            if next + 1 >= FAST_COUNT_LIMIT {
+                // 2^51 instants on: the general answer counts it, and leaves no quick one.
                 std::hint::cold_path();
-                self.go_on_from(next + 1, to);
+                return None;
             }
+            // The instants around the next index are known but one.
+            self.next = next + 1;
+            self.continues_from = to;
+            self.at_next = self.at_following;
+            self.at_following = (next + 2) as f64 * self.ts;
             return Some(Some(next));
         }
         None

@@ -19,7 +19,7 @@ pub enum UsualStep {
     /// A step is allowed now, no event is logged, no input derivative is set, and Ts = 0:
     /// the step samples the OP set for it.
     Held,
-    /// As `Held`, but Ts > 0 and the sample cache is for Ts.
+    /// As `Held`, but Ts > 0 and the sample cache is for Ts and continues from the FMU's time.
     Sampled,
 }
 
@@ -52,7 +52,13 @@ impl Slave {
             UsualStep::Unsettled
         } else if self.ts > 0.0 {
             self.samples.keep_for(self.ts);
-            UsualStep::Sampled
+            // Until the next full call, only usual steps move the time, and each moves the
+            // cache with it: the usual step need not compare where the cache continues from.
+            if self.samples.continues_from(self.time) {
+                UsualStep::Sampled
+            } else {
+                UsualStep::Unsettled
+            }
         } else {
             UsualStep::Held
         };
@@ -71,7 +77,8 @@ impl Slave {
             if self.check_step_arguments(t, h).is_err() {
                 return false;
             }
-            match self.samples.going_on_in_period(self.time, t + h) {
+            // Settled: the cache continues from the FMU's time, which t matches.
+            match self.samples.going_on_from_last_end(t + h) {
                 Some(instant) => instant.map(|n| n as f64 * self.ts),
                 None => return false,
             }
@@ -290,7 +297,12 @@ mod tests {
             {
                 UsualStep::Unsettled
             } else if slave.ts > 0.0 {
-                UsualStep::Sampled
+                slave.samples.keep_for(slave.ts);
+                if slave.samples.continues_from(slave.time) {
+                    UsualStep::Sampled
+                } else {
+                    UsualStep::Unsettled
+                }
             } else {
                 UsualStep::Held
             };

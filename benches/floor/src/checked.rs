@@ -244,11 +244,20 @@ mod tests {
         // SAFETY: NULL arrays, which it must refuse.
         unsafe {
             assert_eq!(checked_floor_set_real(c, std::ptr::null(), 1, &60.0), ERROR);
-            assert_eq!(checked_floor_get_real(c, &MV, 1, std::ptr::null_mut()), ERROR);
+            assert_eq!(
+                checked_floor_get_real(c, &MV, 1, std::ptr::null_mut()),
+                ERROR
+            );
         }
         assert_eq!(get(stranger, MV).0, ERROR);
         assert_eq!(get(c, OP).0, ERROR);
-        for (t, h) in [(0.0, 0.0), (0.0, -0.01), (0.0, f64::NAN), (0.5, 0.01), (f64::NAN, 0.01)] {
+        for (t, h) in [
+            (0.0, 0.0),
+            (0.0, -0.01),
+            (0.0, f64::NAN),
+            (0.5, 0.01),
+            (f64::NAN, 0.01),
+        ] {
             assert_eq!(step(c, t, h), ERROR, "t = {t}, h = {h}");
         }
         assert_eq!(step(c, 0.0, f64::INFINITY), ERROR);

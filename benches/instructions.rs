@@ -1,6 +1,6 @@
-//! Instructions per sample, for callgrind: `instructions floor|checked_floor_ts_0|checked_floor_ts_default|fmu_ts_0|fmu_ts_default|fmu3_ts_0|
-//! fmu3_ts_default|fmu_me_event N` runs
-//! N samples of that loop (`benches/sample_loop.rs`) and nothing else worth counting.
+//! Instructions per sample, for callgrind: `instructions floor|checked_floor_ts_0|
+//! checked_floor_ts_default|fmu_ts_0|fmu_ts_default|fmu3_ts_0|fmu3_ts_default|fmu_me_event N`
+//! runs N samples of that loop (`benches/sample_loop.rs`) and nothing else worth counting.
 //! `scripts/bench.sh` runs it under `valgrind --tool=callgrind` for two N and takes the
 //! difference over the difference of N, so that loading and set-up cancel out. With a third
 //! argument `timed` it prints the loop's own nanoseconds per sample (for

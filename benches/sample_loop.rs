@@ -258,11 +258,18 @@ pub const CHECKED_FLOOR_NAMES: [&str; 3] = [
 ];
 pub type CheckedFloorNew = unsafe extern "C" fn(f64, f64, f64, f64) -> *mut c_void;
 
-/// The floor valve (fs = 4, fd = 3, at rest at 50 %) behind its three functions.
-pub fn floor(fmu_library: &Path, h: f64) -> SampleLoop {
+/// The floor's library (its path, and the library loaded), and its constructor `name`: the
+/// floor's valves are made by it and stepped by functions of the same library.
+///
+/// # Safety
+/// The library exports `name` with the signature `F`, a function pointer, valid while the
+/// library returned is loaded.
+unsafe fn floor_constructor<F: Copy>(
+    fmu_library: &Path,
+    name: &str,
+) -> (std::path::PathBuf, libloading::Library, F) {
     let path = floor_library(fmu_library);
-    // SAFETY: the floor library exports floor_new with this signature; the valve it makes is
-    // what its three functions take.
+    // SAFETY: as promised.
     unsafe {
         let lib = libloading::Library::new(&path).unwrap_or_else(|e| {
             panic!(
@@ -270,24 +277,32 @@ pub fn floor(fmu_library: &Path, h: f64) -> SampleLoop {
                 path.display()
             )
         });
-        let new = *lib.get::<FloorNew>(b"floor_new").expect("floor_new");
-        let component = new(4.0, 3.0, 50.0);
-        SampleLoop::new(&path, FLOOR_NAMES, component, (0, 0, h))
+        let new = *lib.get::<F>(name.as_bytes()).expect(name);
+        (path, lib, new)
+    }
+}
+
+/// The floor valve (fs = 4, fd = 3, at rest at 50 %) behind its three functions.
+pub fn floor(fmu_library: &Path, h: f64) -> SampleLoop {
+    // SAFETY: floor_new has this signature; its valve is what the three functions take.
+    unsafe {
+        let (path, _lib, new) = floor_constructor::<FloorNew>(fmu_library, "floor_new");
+        SampleLoop::new(&path, FLOOR_NAMES, new(4.0, 3.0, 50.0), (0, 0, h))
     }
 }
 
 /// The checked floor (`benches/floor/src/checked.rs`: the floor's valve with the checks the FMU
 /// keeps and nothing else), the same valve at sample period `ts`, stepped by h = 0.01.
 pub fn checked_floor(fmu_library: &Path, ts: f64) -> SampleLoop {
-    let path = floor_library(fmu_library);
-    // SAFETY: the floor library exports checked_floor_new with this signature; the valve it
-    // makes is what its three functions take.
+    // SAFETY: checked_floor_new has this signature; its valve is what the three functions take.
     unsafe {
-        let lib = libloading::Library::new(&path).expect("the floor library loads");
-        let new = *lib
-            .get::<CheckedFloorNew>(b"checked_floor_new")
-            .expect("checked_floor_new");
-        let component = new(4.0, 3.0, 50.0, ts);
-        SampleLoop::new(&path, CHECKED_FLOOR_NAMES, component, (1, 2, 0.01))
+        let (path, _lib, new) =
+            floor_constructor::<CheckedFloorNew>(fmu_library, "checked_floor_new");
+        SampleLoop::new(
+            &path,
+            CHECKED_FLOOR_NAMES,
+            new(4.0, 3.0, 50.0, ts),
+            (1, 2, 0.01),
+        )
     }
 }

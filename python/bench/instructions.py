@@ -1,5 +1,6 @@
 """Instructions per sample of the floor, the checked floor (the floor's valve with the FMU's
-checks and nothing else) and the FMU's C API (Ts = 0 and the default Ts at h = Ts), counted by callgrind: each loop runs twice, with N1 and N2 samples, and the count is
+checks and nothing else) and the FMU's C API (Ts = 0 and the default Ts at h = Ts), counted by
+callgrind: each loop runs twice, with N1 and N2 samples, and the count is
 (I(N2) - I(N1)) / (N2 - N1), so that loading and set-up cancel out. Writes
 target/bench/instructions.json for summary.py.
 
@@ -14,7 +15,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "target" / "bench"
-LOOPS = ("floor", "checked_floor_ts_0", "checked_floor_ts_default", "fmu_ts_0", "fmu_ts_default", "fmu3_ts_0", "fmu3_ts_default", "fmu_me_event")
+LOOPS = ("floor", "checked_floor_ts_0", "checked_floor_ts_default", "fmu_ts_0", "fmu_ts_default",
+         "fmu3_ts_0", "fmu3_ts_default", "fmu_me_event")
 N1, N2 = 20_000, 120_000
 
 

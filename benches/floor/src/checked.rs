@@ -53,10 +53,11 @@ fn tolerance(x: f64, cap: f64) -> f64 {
     if own < cap { own } else { cap }
 }
 
+/// Out of line and opaque: were its value known, LLVM would load it on entry to every call.
 #[cold]
 #[inline(never)]
 fn refused() -> i32 {
-    ERROR
+    std::hint::black_box(ERROR)
 }
 
 impl CheckedValve {

@@ -19,6 +19,8 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import closed_loop  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent / "bench"))
+import detect_benchmark  # noqa: E402
 import dataset_report  # noqa: E402
 import fit_report  # noqa: E402
 from isa import platforms, reference, suite  # noqa: E402
@@ -256,7 +258,8 @@ def platform_section():
     return "\n".join(rows)
 
 
-def write_pages(table, time_pngs, phase_pngs, loop_table, fmi3_tables, fit_md, dataset_md):
+def write_pages(table, time_pngs, phase_pngs, loop_table, fmi3_tables, fit_md, dataset_md,
+                detect_md):
     bench = bench_section()
     platform_md = platform_section()
     md = ["# StictionValve ISA report", "", INTRO, "", "## ISA pass table", "",
@@ -272,6 +275,7 @@ def write_pages(table, time_pngs, phase_pngs, loop_table, fmi3_tables, fit_md, d
     md += ["", "## Closed loop: the limit cycle stiction causes", "", LOOP_TEXT, "",
            loop_table, "", "![closed loop](closed_loop.png)"]
     md += ["", "## Stiction from data", "", fit_md]
+    md += ["", "## Stiction in plant-like records: the benchmark of detectors", "", detect_md]
     md += ["", "## A labelled dataset of sticky loops", "", dataset_md]
     md += ["", "## Platforms", "", platform_md]
     if bench:
@@ -295,6 +299,8 @@ td.pass{background:#d7f5d7}td.fail{background:#f8d0d0}img{max-width:100%;border:
              f"<p>{html.escape(LOOP_TEXT)}</p>", markdown_to_html(loop_table),
              "<img src='closed_loop.png' alt='closed loop'>"]
     body += ["<h2>Stiction from data</h2>", *blocks_to_html(fit_md)]
+    body += ["<h2>Stiction in plant-like records: the benchmark of detectors</h2>",
+             *blocks_to_html(detect_md)]
     body += ["<h2>A labelled dataset of sticky loops</h2>", *blocks_to_html(dataset_md)]
     platform_rows, _, platform_note = platform_md.partition("\n\n")
     body += ["<h2>Platforms</h2>", markdown_to_html(platform_rows),
@@ -341,7 +347,8 @@ def main():
     closed_loop.figure(loop_rows, OUT / "closed_loop.png")
     write_pages(table, time_pngs, phase_pngs, closed_loop.markdown(loop_rows), fmi3_section(table),
                 fit_report.section(OUT), dataset_report.section(OUT, ROOT / "target" / "dataset"
-                                                                / "report-sweep"))
+                                                                / "report-sweep"),
+                detect_benchmark.section(OUT))
     print(compact_markdown_table(table))
 
 

@@ -10,6 +10,10 @@ unknown model, an empty array) raises a ValueError that names it.
 
 fs and fd from an OP-MV record by least squares on MV (`fit.py`); `compare_models` fits every
 model and says which the record cannot tell apart.
+
+    found = stictionvalve.detect(op, pv, ts=10.0)            # found.stiction, .score, .S, .J
+
+whether a plant record's valve sticks, how much, and how sure (`detection`, SPEC section 9).
 """
 
 import numpy as np
@@ -21,9 +25,10 @@ MODELS = tuple(model_names())
 
 from .fit import ValveFit, compare_models, fit_valve  # noqa: E402 (needs MODELS)
 from .loop import LoopFit, fit_loop  # noqa: E402
+from .detection import Detection, detect  # noqa: E402
 
-__all__ = ["MODELS", "LoopFit", "ValveFit", "compare_models", "fit_loop", "fit_valve",
-           "simulate"]
+__all__ = ["MODELS", "Detection", "LoopFit", "ValveFit", "compare_models", "detect",
+           "fit_loop", "fit_valve", "simulate"]
 
 
 def simulate(op, fs, fd, model="revised", ts=0.01):

@@ -1,5 +1,6 @@
 """StictionValve's command: `fit` estimates a valve's friction from a record, `sweep` writes a
-labelled dataset of sticky closed loops.
+labelled dataset of sticky closed loops, `detect` tells whether a plant record's valve sticks
+(`stictionvalve.detection.command`).
 
 `stictionvalve fit FILE --op OP (--mv MV | --pv PV [--ts TS]) [--model M] [--plot PNG]`:
 fs and fd from an OP-MV record, or S, J and the process from a closed-loop OP-PV record, in a
@@ -14,15 +15,11 @@ from pathlib import Path
 
 
 def read_record(path, op_column, other_column):
-    import pandas as pd
+    from .table import numeric_column, read_table
 
-    path = Path(path)
-    table = pd.read_parquet(path) if path.suffix.lower() in (".parquet", ".pq") else pd.read_csv(path)
-    missing = [c for c in (op_column, other_column) if c not in table.columns]
-    if missing:
-        raise ValueError(f"{path}: no column {', '.join(map(repr, missing))} (columns: "
-                         f"{', '.join(map(str, table.columns))})")
-    return table[op_column].to_numpy(dtype=float), table[other_column].to_numpy(dtype=float)
+    table = read_table(path)
+    return (numeric_column(table, path, op_column, "OP"),
+            numeric_column(table, path, other_column, other_column))
 
 
 def contour(fit, path):
@@ -117,9 +114,9 @@ def main(argv=None):
     commands = parser.add_subparsers(dest="command", required=True)
     fit = commands.add_parser("fit", help="fs and fd from an OP-MV record (or S, J from OP-PV)")
     fit.add_argument("file", help="CSV or Parquet file")
-    fit.add_argument("--op", required=True, help="the OP column (% of travel)")
+    fit.add_argument("--op", required=True, help="the OP column (%% of travel)")
     record = fit.add_mutually_exclusive_group(required=True)
-    record.add_argument("--mv", help="the MV column (% of travel): fit_valve")
+    record.add_argument("--mv", help="the MV column (%% of travel): fit_valve")
     record.add_argument("--pv", help="the PV column, a closed loop without MV: fit_loop")
     fit.add_argument("--ts", type=float, default=1.0, help="the sample period with --pv, s")
     fit.add_argument("--model", default="revised", choices=[*MODELS, "all"])
@@ -142,11 +139,15 @@ def main(argv=None):
     sweep.add_argument("--scheduler", help="an existing Dask scheduler (default: a LocalCluster)")
     sweep.add_argument("--workers", type=int, default=2, help="the LocalCluster's workers")
     sweep.add_argument("--quiet", action="store_true", help="no progress bar")
+    from .detection import command as detect_command
+
+    detect_command.add_parser(commands)
     args = parser.parse_args(argv)
-    command = fit_command if args.command == "fit" else sweep_command
+    command = {"fit": fit_command, "sweep": sweep_command, "detect": detect_command.run}[
+        args.command]
     try:
         return command(args) or 0
-    except (ValueError, FileNotFoundError) as e:
+    except (ValueError, FileNotFoundError, IsADirectoryError, PermissionError) as e:
         print(f"stictionvalve {args.command}: {e}", file=sys.stderr)
         return 2
 

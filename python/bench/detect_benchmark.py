@@ -1,0 +1,273 @@
+"""The benchmark of detectors on synthetic plant records (`stictionvalve.dataset.plant`): every
+method of `detect` and the combined verdict scored against the truth, by kind of loop, by
+artefact, by process and by J / sigma_load band; S and J against the truth where the verdict is
+True; the time `detect` takes a record. The report calls `section`; run alone:
+python python/bench/detect_benchmark.py [RECORDS] [SEED].
+
+The records (`draw_case`, seed BENCH_SEED, held out from the combined model's training seed):
+751 samples each (the issue's records), sampled every 1-60 s, of four kinds:
+- sticky: the sweep's loop with its valve's S log-uniform in 0.5-10 % and J / S in 0.2-1;
+- clean: the same loops with a linear valve (the sweep's load and measurement noise only);
+- external: a linear valve and an outside sinusoidal load (1-8 % of travel, 12-120 samples a
+  period): what a detector must not call stiction;
+- tuning: a linear valve and the controller's gain at 75-95 % of the loop's gain margin;
+and one artefact each: none, historian compression (a dead band of 5-40 % of the signal's
+standard deviation), PV quantisation (0.1, 0.5 or 1 PV unit), a cascade set point moving on
+every sample, slow sampling (60 s), or the sweep's set-point steps.
+"""
+
+from dataclasses import dataclass
+import math
+from pathlib import Path
+import sys
+import time
+
+import numpy as np
+from stictionvalve.dataset.distribution import draw
+from stictionvalve.dataset.plant import Artefacts, gain_margin, plant_record
+from stictionvalve.detection import detect, oscillation
+
+BENCH_SEED = 2026
+KINDS = (("sticky", 0.45), ("clean", 0.2), ("external", 0.2), ("tuning", 0.15))
+ARTEFACTS = ("none", "compression", "quantisation", "cascade", "slow", "sp_steps")
+METHODS = ("oscillation", "horch_ccf", "horch_derivative", "bicoherence", "curve_fitting")
+BANDS = [0.0, 1.0, 2.0, 4.0, 8.0, math.inf]
+
+
+@dataclass
+class Case:
+    index: int
+    kind: str
+    artefact: str
+    process: str
+    sticky: bool
+    oscillates: bool  # PV before the historian's artefacts cycles
+    j_over_sigma: float
+    S: float  # noqa: N815
+    J: float  # noqa: N815
+    ts: float
+    detection: object
+    seconds: float
+
+
+def draw_case(seed, index, samples):
+    """(kind, artefact, PlantRecord) of record `index`."""
+    rng = np.random.default_rng(np.random.SeedSequence([seed, index, 2]))
+    kind = KINDS[int(rng.choice(len(KINDS), p=[p for _, p in KINDS]))][0]
+    every = int(rng.choice([1, 2, 5, 10, 10, 10, 30]))
+    artefact = str(rng.choice(ARTEFACTS))
+    options = dict(every=every, sp_steps=artefact == "sp_steps")
+    if artefact == "compression":
+        options["compression"] = float(rng.uniform(0.05, 0.4))
+    elif artefact == "quantisation":
+        options["quantum"] = float(rng.choice([0.1, 0.5, 1.0]))
+    elif artefact == "cascade":
+        options["cascade"] = True
+    elif artefact == "slow":
+        options["every"] = 60
+    if kind == "external":
+        per_period = float(rng.uniform(12, 120))
+        options["external"] = (float(rng.uniform(1.0, 8.0)), per_period * options["every"])
+    friction = None
+    if kind == "sticky":
+        s = math.exp(rng.uniform(math.log(0.5), math.log(10.0)))
+        friction = (s, s * float(rng.uniform(0.2, 1.0)))
+    controller_gain = 1.0
+    if kind == "tuning":
+        spec, _ = draw(seed, index, 10)
+        margin = gain_margin(spec)
+        controller_gain = (margin if math.isfinite(margin) else 3.0) * float(
+            rng.uniform(0.75, 0.95))
+    record = plant_record(seed, index, samples, Artefacts(**options),
+                          stiction=kind == "sticky", friction=friction,
+                          controller_gain=controller_gain)
+    return kind, artefact, record
+
+
+def study(count=240, seed=BENCH_SEED, samples=751):
+    cases = []
+    for index in range(count):
+        kind, artefact, record = draw_case(seed, index, samples)
+        oscillates = oscillation.find(record.pv_true).oscillates
+        started = time.perf_counter()
+        found = detect(record.op, record.pv, time=record.time)
+        seconds = time.perf_counter() - started
+        spec = record.spec
+        cases.append(Case(index, kind, artefact, spec.process, record.sticky, oscillates,
+                          spec.J / spec.sigma_load, spec.S, spec.J, record.ts, found, seconds))
+    return cases
+
+
+def scores(cases, verdict):
+    """(accuracy, precision, recall, n): verdict(case) is True against case.sticky (False and
+    None both count as not sticky)."""
+    tp = sum(1 for c in cases if c.sticky and verdict(c) is True)
+    fp = sum(1 for c in cases if not c.sticky and verdict(c) is True)
+    fn = sum(1 for c in cases if c.sticky and verdict(c) is not True)
+    n = len(cases)
+    tn = n - tp - fp - fn
+    return ((tp + tn) / n if n else math.nan, tp / (tp + fp) if tp + fp else math.nan,
+            tp / (tp + fn) if tp + fn else math.nan, n)
+
+
+def method_verdict(name):
+    def verdict(case):
+        for method in case.detection.methods:
+            if method.name.startswith(name):
+                return method.verdict
+        return None
+    return verdict
+
+
+def combined(case):
+    return case.detection.stiction
+
+
+def scored(cases):
+    """The records a verdict is asked of: sticky ones whose PV cycles (a valve that sticks
+    without cycling shows nothing) and every stiction-free one."""
+    return [c for c in cases if c.oscillates or not c.sticky]
+
+
+def _fmt(value):
+    return "n/a" if not math.isfinite(value) else f"{value:.2f}"
+
+
+def method_table(cases):
+    rows = ["| verdict | accuracy | precision | recall | records |", "|---|---|---|---|---|"]
+    for name in ("combined", *METHODS):
+        verdict = combined if name == "combined" else method_verdict(name)
+        accuracy, precision, recall, n = scores(cases, verdict)
+        rows.append(f"| {name} | {_fmt(accuracy)} | {_fmt(precision)} | {_fmt(recall)} | {n} |")
+    return "\n".join(rows)
+
+
+def breakdown(cases, key, values):
+    rows = [f"| {key} | records | sticky | called sticky | cannot tell | accuracy |",
+            "|---|---|---|---|---|---|"]
+    for value in values:
+        part = [c for c in cases if getattr(c, key) == value]
+        if not part:
+            continue
+        called = sum(1 for c in part if c.detection.stiction is True)
+        unknown = sum(1 for c in part if c.detection.stiction is None)
+        rows.append(f"| {value} | {len(part)} | {sum(c.sticky for c in part)} | {called} | "
+                    f"{unknown} | {_fmt(scores(part, combined)[0])} |")
+    return "\n".join(rows)
+
+
+def band_table(cases):
+    rows = ["| J / sigma_load | sticky records | PV cycles | detected (of those cycling) |",
+            "|---|---|---|---|"]
+    sticky = [c for c in cases if c.sticky]
+    for low, high in zip(BANDS[:-1], BANDS[1:]):
+        part = [c for c in sticky if low <= c.j_over_sigma < high]
+        cycling = [c for c in part if c.oscillates]
+        found = sum(1 for c in cycling if c.detection.stiction is True)
+        rows.append(f"| {low:g}-{high:g} | {len(part)} | {len(cycling)} | {found} |")
+    return "\n".join(rows)
+
+
+def targets(cases):
+    """The issue's synthetic targets, measured: (detected share of cycling sticky records,
+    called-sticky share of stiction-free ones, median |S error| / S and |J error| / J where
+    the verdict is True, median seconds a record)."""
+    cycling = [c for c in cases if c.sticky and c.oscillates]
+    free = [c for c in cases if not c.sticky]
+    hits = [c for c in cases if c.sticky and c.detection.stiction is True
+            and math.isfinite(c.detection.S)]
+    s_error = [abs(c.detection.S - c.S) / c.S for c in hits]
+    j_error = [abs(c.detection.J - c.J) / c.J for c in hits]
+    return {
+        "detected": np.mean([c.detection.stiction is True for c in cycling]) if cycling else
+        math.nan,
+        "false_alarms": np.mean([c.detection.stiction is True for c in free]) if free else
+        math.nan,
+        "s_error": float(np.median(s_error)) if s_error else math.nan,
+        "j_error": float(np.median(j_error)) if j_error else math.nan,
+        "seconds": float(np.median([c.seconds for c in cases])),
+        "seconds_sticky": float(np.median([c.seconds for c in cases
+                                           if c.detection.stiction is True] or [math.nan])),
+        "counts": (len(cases), len(cycling), len(free), len(hits)),
+    }
+
+
+def score_figure(cases, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    bins = np.linspace(0, 1, 21)
+    for kind, colour in (("sticky", "tab:red"), ("clean", "tab:gray"),
+                         ("external", "tab:blue"), ("tuning", "tab:green")):
+        values = [c.detection.score for c in cases if c.kind == kind
+                  and c.detection.cycle.get("oscillates") and math.isfinite(c.detection.score)]
+        if values:
+            ax.hist(values, bins=bins, alpha=0.55, color=colour, label=f"{kind} ({len(values)})")
+    ax.axvline(0.5, color="k", lw=1, ls="--")
+    ax.set_xlabel("combined score (records that pass the oscillation test)")
+    ax.set_ylabel("records")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def section(out_dir, count=240):
+    """The report's Markdown section; figures into out_dir."""
+    from stictionvalve.detection.figure import draw as draw_detection
+
+    cases = study(count)
+    asked = scored(cases)
+    measured = targets(cases)
+    score_figure(cases, Path(out_dir) / "detect_scores.png")
+    examples = []
+    for kind in ("sticky", "external"):
+        case = next((c for c in cases if c.kind == kind and c.oscillates
+                     and c.detection.cycle.get("oscillates")), None)
+        if case is not None:
+            name = f"detect_{kind}.png"
+            draw_detection(case.detection, Path(out_dir) / name)
+            examples.append(f"![{kind} record {case.index}]({name})")
+    n, cycling, free, hits = measured["counts"]
+    text = [
+        f"`stictionvalve.detect` on {n} synthetic plant records (seed {BENCH_SEED}, held out "
+        "from the combined model's training seed; `python/bench/detect_benchmark.py`): 751 "
+        "samples each, sampled every 1-60 s, with historian compression, quantisation, "
+        "cascade set points, set-point steps or slow sampling, sticky valves, linear valves "
+        "under noise, under an outside oscillation or behind an aggressively tuned "
+        "controller. No real plant record was used to build or tune any of it.",
+        f"Against the issue's synthetic targets: {measured['detected']:.0%} of the "
+        f"{cycling} sticky records whose PV cycles are called sticky (target 95 %); "
+        f"{measured['false_alarms']:.0%} of the {free} stiction-free records are (target at "
+        f"most 5 %); where the verdict is True ({hits} records) S comes back with a median "
+        f"relative error of {_fmt(measured['s_error'])} (target 0.10) and J "
+        f"{_fmt(measured['j_error'])} (target 0.25); `detect` takes "
+        f"{measured['seconds']:.2f} s a record (median; {_fmt(measured['seconds_sticky'])} s "
+        "where it quantifies S and J) on this machine.",
+        "Each method against the truth, on the records a verdict is asked of (sticky ones "
+        "whose PV cycles, every stiction-free one; 'cannot tell' counts as not sticky):",
+        method_table(asked),
+        "By kind of loop:", breakdown(cases, "kind", [k for k, _ in KINDS]),
+        "By artefact:", breakdown(asked, "artefact", ARTEFACTS),
+        "By process:", breakdown(asked, "process", ("fopdt", "integrating")),
+        "Sticky records by J / sigma_load (how far the slip jump stands out of the load):",
+        band_table(cases),
+        "![combined score by kind](detect_scores.png)", *examples,
+    ]
+    return "\n\n".join(text)
+
+
+def main():
+    count = int(sys.argv[1]) if len(sys.argv) > 1 else 240
+    seed = int(sys.argv[2]) if len(sys.argv) > 2 else BENCH_SEED
+    cases = study(count, seed)
+    print(method_table(scored(cases)))
+    print(breakdown(cases, "kind", [k for k, _ in KINDS]))
+    print(targets(cases))
+
+
+if __name__ == "__main__":
+    main()

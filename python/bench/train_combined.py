@@ -1,0 +1,92 @@
+"""Trains the combined verdict of `stictionvalve.detect` (a logistic model over the cycle's
+figures, `stictionvalve.detection.combine`) on synthetic plant records only, and writes it to
+stictionvalve-py/python/stictionvalve/detection/combined_model.py.
+
+The records are the detector benchmark's kinds (`detect_benchmark.draw_case`: sticky valves,
+linear valves under noise, linear valves under an outside oscillation; compression,
+quantisation, slow sampling, cascade set points, set-point steps) drawn with a seed of their
+own (TRAINING_SEED), so the benchmark's records (its own seed) are held out. A record is a
+positive when its valve sticks and its noise-free PV cycles (a sticky valve that does not cycle
+shows nothing to learn from), a negative when its valve is linear; only records that pass the
+detector's oscillation test are used, as only those reach the model. L2-regularised logistic regression on standardised figures.
+
+Run: python python/bench/train_combined.py [RECORDS]
+"""
+
+import math
+from pathlib import Path
+import sys
+
+import numpy as np
+from scipy.optimize import minimize
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from detect_benchmark import draw_case  # noqa: E402
+from stictionvalve.detection import MIN_PERIOD_SAMPLES, detect, features, oscillation  # noqa: E402,E501
+
+TRAINING_SEED = 7001
+# The figures the model reads. The oscillation test's regularity and correlation are left out:
+# how regular a cycle from outside is depends on how this benchmark draws its disturbances,
+# not on the valve, and a model that learned it would not carry over to a plant.
+MODEL_FEATURES = tuple(n for n in features.NAMES if n not in ("regularity", "correlation"))
+L2 = 1.0
+OUT = (Path(__file__).resolve().parents[2] / "stictionvalve-py" / "python" / "stictionvalve"
+       / "detection" / "combined_model.py")
+
+
+def examples(count, seed=TRAINING_SEED, samples=751):
+    rows, labels = [], []
+    for index in range(count):
+        kind, _, record = draw_case(seed, index, samples)
+        found = detect(record.op, record.pv, time=record.time, quantify_friction=False)
+        # The model decides only on records that pass the oscillation test (the verdict's
+        # gate), so it learns on those alone.
+        if (not found.figures or not found.cycle["oscillates"]
+                or found.cycle["period_samples"] < MIN_PERIOD_SAMPLES):
+            continue
+        if record.sticky and not oscillation.find(record.pv_true).oscillates:
+            continue
+        rows.append([found.figures[name] for name in MODEL_FEATURES])
+        labels.append(1.0 if record.sticky else 0.0)
+    return np.array(rows, dtype=float), np.array(labels)
+
+
+def fit(x, y):
+    means = np.nanmean(x, axis=0)
+    spreads = np.nanstd(x, axis=0)
+    spreads[~(spreads > 0)] = 1.0
+    z = np.where(np.isfinite(x), (x - means) / spreads, 0.0)
+
+    def loss(theta):
+        logits = theta[0] + z @ theta[1:]
+        return float(np.sum(np.logaddexp(0, logits) - y * logits) + L2 * theta[1:] @ theta[1:])
+
+    found = minimize(loss, np.zeros(z.shape[1] + 1), method="BFGS")
+    return found.x, means, spreads, z
+
+
+def main():
+    count = int(sys.argv[1]) if len(sys.argv) > 1 else 800
+    x, y = examples(count)
+    np.savez(Path("/tmp") / "train_examples.npz", x=x, y=y) if "--keep" in sys.argv else None
+    theta, means, spreads, z = fit(x, y)
+    predicted = (theta[0] + z @ theta[1:]) >= 0
+    accuracy = float(np.mean(predicted == (y == 1)))
+    weights = {name: (float(means[i]), float(spreads[i]), float(theta[i + 1]))
+               for i, name in enumerate(MODEL_FEATURES)}
+    lines = ['"""The combined verdict\'s logistic model, written by python/bench/train_combined.py',
+             f"from {count} synthetic plant records (seed {TRAINING_SEED}): {len(y)} with a",
+             f"cycle, {int(y.sum())} sticky; accuracy on them {accuracy:.3f}. Do not edit: train",
+             'anew. Each weight is (mean, standard deviation, coefficient)."""', "",
+             "MODEL = {", f"    \"intercept\": {float(theta[0])!r},", "    \"weights\": {"]
+    lines += [f"        {name!r}: {value!r}," for name, value in weights.items()]
+    lines += ["    },", "}", ""]
+    OUT.write_text("\n".join(lines))
+    print(f"{len(y)} examples ({int(y.sum())} sticky), training accuracy {accuracy:.3f}")
+    for name, (_, _, weight) in sorted(weights.items(), key=lambda item: -abs(item[1][2])):
+        print(f"  {name:15s} {weight:+.3f}")
+
+
+if __name__ == "__main__":
+    main()

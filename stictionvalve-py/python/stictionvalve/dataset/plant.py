@@ -1,0 +1,154 @@
+"""Synthetic records that look like plant historian exports: the sweep's loops (`distribution`)
+with what real records carry, each artefact a labelled, documented option.
+
+A plant record of loop i (seed s) starts from `distribution.draw(s, i, ...)`, so the valve,
+process, controller, load and noise are the sweep's; what is added is drawn from its own
+generator, SeedSequence([s, i, 1]), so the sweep's own loops and bytes do not change. The loop
+is simulated at the sweep's 1 s by the Rust core, then read as a historian would:
+
+- `every`: the historian keeps one sample in `every` (1-60 s sampling of a 1 s loop);
+- `compression`: a dead-band (boxcar) compression: a new value is stored only when it differs
+  from the last stored one by more than `compression` times PV's standard deviation (OP by the
+  same share of its own), and the export holds the last stored value, so samples repeat;
+- `quantum`: PV rounded to multiples of `quantum` (PV units): a coarse transmitter or A/D;
+- `sp_steps=False`: the set point stays where the loop starts (the sweep steps it 1-3 times in
+  the first half): a loop recorded in steady operation;
+- `cascade`: the set point is a secondary's, moving on every sample (an AR(1) walk of the
+  primary's output, 2 % of the PV scale), instead of the sweep's few steps;
+- `external`: an oscillating load from outside the loop, (amplitude in % of travel, period in s),
+  added to the sweep's load at the process input: the case a detector must not call stiction;
+- `fault`: `"dead"` (PV constant at a tiny value from the start, a failed transmitter) or
+  `"frozen"` (PV holds its value from the middle of the record on).
+
+`friction=(S, J)` sets the valve's bands (a benchmark's sticky loops that cycle);
+`stiction=False` makes the valve linear (S = J = 0) whatever the draw said, so a benchmark can
+choose its share of negatives; `stiction=True` keeps the drawn friction, or draws one from the
+sweep's range when the draw had none.
+"""
+
+from dataclasses import dataclass, replace
+import math
+
+import numpy as np
+
+from .._native import simulate_loop
+from .distribution import TS, draw, generator
+
+
+@dataclass(frozen=True)
+class Artefacts:
+    every: int = 1
+    compression: float = 0.0
+    quantum: float = 0.0
+    cascade: bool = False
+    external: tuple = None  # (amplitude % of travel, period s)
+    fault: str = None  # "dead" or "frozen"
+    sp_steps: bool = True  # the sweep's set-point steps; False: SP constant at PV's start
+
+
+@dataclass(frozen=True)
+class PlantRecord:
+    """A record as a historian would export it, and its truth."""
+
+    time: np.ndarray  # s
+    op: np.ndarray
+    pv: np.ndarray
+    sp: np.ndarray
+    pv_true: np.ndarray  # PV at the historian's sampling before compression, rounding, faults
+    ts: float
+    spec: object  # the LoopSpec (S, J, process, ...)
+    artefacts: Artefacts
+
+    @property
+    def sticky(self):
+        return self.spec.S > 0
+
+
+def _extra_generator(seed, index):
+    return np.random.default_rng(np.random.SeedSequence([seed, index, 1]))
+
+
+def plant_record(seed, index, samples=751, artefacts=Artefacts(), stiction=None,
+                 friction=None, controller_gain=1.0):
+    """Loop `index` of sweep `seed` as a plant record of `samples` samples; `friction`
+    (S, J) replaces the drawn valve's; `controller_gain` multiplies the PI controller's gain
+    (its integral time kept): above 1 the loop is tuned aggressively, and near its gain
+    margin (`gain_margin`) it rings on its own noise, the oscillation that is not stiction
+    and that Horch's test was made to tell apart."""
+    every = int(artefacts.every)
+    if every < 1:
+        raise ValueError(f"every = {every} must be >= 1")
+    fine = samples * every
+    spec, drive = draw(seed, index, fine)
+    rng = _extra_generator(seed, index)
+    if stiction is False:
+        spec = replace(spec, S=0.0, J=0.0)
+    elif stiction is True and spec.S == 0:
+        s = math.exp(rng.uniform(math.log(0.2), math.log(10.0)))
+        spec = replace(spec, S=s, J=s * float(rng.uniform(0.0, 1.0)))
+    if friction is not None:
+        spec = replace(spec, S=float(friction[0]), J=float(friction[1]))
+    load = drive.load
+    if artefacts.external is not None:
+        amplitude, period = artefacts.external
+        phase = float(rng.uniform(0, 2 * math.pi))
+        load = load + amplitude * np.sin(2 * math.pi * np.arange(fine) * TS / period + phase)
+    sp = drive.sp if artefacts.sp_steps else np.full(fine, spec.pv0)
+    if artefacts.cascade:
+        scale = 0.02 * max(abs(spec.pv0), 1.0)
+        walk = np.cumsum(rng.normal(0.0, scale * 0.05, fine))
+        sp = sp + walk - walk[0]
+    pole, gain, offset = spec.difference_equation()
+    kc, ki = (controller_gain * gain for gain in spec.controller())
+    op, pv, _, _ = simulate_loop(sp, load, drive.noise, model=spec.model, fs=spec.fs,
+                                 fd=spec.fd, pole=pole, gain=gain, offset=offset,
+                                 delay=spec.dead_time, kc=kc, ki=ki, op0=spec.op0, y0=spec.pv0)
+    op, pv, sp = op[::every], pv[::every], sp[::every]
+    pv_true = pv
+    if artefacts.compression > 0:
+        pv = dead_band(pv, artefacts.compression * np.std(pv))
+        op = dead_band(op, artefacts.compression * np.std(op))
+    if artefacts.quantum > 0:
+        pv = np.round(pv / artefacts.quantum) * artefacts.quantum
+    if artefacts.fault == "dead":
+        pv = np.full_like(pv, 3.5e-44)
+    elif artefacts.fault == "frozen":
+        pv = pv.copy()
+        pv[len(pv) // 2:] = pv[len(pv) // 2]
+    elif artefacts.fault is not None:
+        raise ValueError(f"fault {artefacts.fault!r} is not a fault: 'dead' or 'frozen'")
+    time = np.arange(samples) * TS * every
+    return PlantRecord(time=time, op=op, pv=pv, sp=sp, pv_true=pv_true, ts=TS * every, spec=spec,
+                       artefacts=artefacts)
+
+
+def gain_margin(spec):
+    """The factor on the controller's gain at which the loop (linear valve) would be at the
+    edge of stability: 1 / |L| where the phase of L = C G reaches -180 degrees, for the
+    discrete PI C(z) = kc + ki / (1 - 1/z) and process G(z) = gain z^-(delay + 1) / (1 - pole
+    / z), on a fine grid of frequencies."""
+    pole, gain, _ = spec.difference_equation()
+    kc, ki = spec.controller()
+    omega = np.linspace(1e-4, math.pi, 200_000)
+    z = np.exp(1j * omega)
+    loop = (kc + ki / (1 - 1 / z)) * gain * z ** (-(spec.dead_time + 1)) / (1 - pole / z)
+    phase = np.unwrap(np.angle(loop))
+    crossing = np.flatnonzero(phase <= -math.pi)
+    if crossing.size == 0:
+        return math.inf
+    return float(1.0 / abs(loop[crossing[0]]))
+
+
+def dead_band(values, band):
+    """Boxcar compression: the stored value moves only when the signal leaves the band around
+    it; every sample reads the last stored value."""
+    out = np.empty_like(values)
+    stored = values[0]
+    for k, value in enumerate(values):
+        if abs(value - stored) > band:
+            stored = value
+        out[k] = stored
+    return out
+
+
+__all__ = ["Artefacts", "PlantRecord", "dead_band", "gain_margin", "generator", "plant_record"]

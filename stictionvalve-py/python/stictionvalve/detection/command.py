@@ -1,0 +1,85 @@
+"""`stictionvalve detect FILE --op OP --pv PV [--sp SP] [--time COL | --ts TS]
+[--op-range LO HI] [--process P] [--json] [--plot PNG]`: the verdict of `detect` on a
+historian export, every method's figure, what was found in the data; with --plot the analysed
+window against time and PV against OP with the fitted ellipse. Exit 0 with a verdict
+(including "cannot tell"), 2 with one line for unusable input; a figure that cannot be written
+is said on one line and does not change the verdict's exit status."""
+
+import json
+import math
+import sys
+
+from ..table import numeric_column, read_table, time_column
+
+
+def add_parser(commands):
+    parser = commands.add_parser(
+        "detect", help="is this valve sticky? (a historian record of OP and PV)",
+        description="Stiction in a plant record: the verdict of several published methods "
+                    "and their combination (SPEC section 9).")
+    parser.add_argument("file", help="CSV or Parquet file")
+    parser.add_argument("--op", required=True, help="the OP column (controller output)")
+    parser.add_argument("--pv", required=True, help="the PV column")
+    parser.add_argument("--sp", help="the set-point column")
+    timing = parser.add_mutually_exclusive_group(required=True)
+    timing.add_argument("--time", help="the time column (seconds or time stamps)")
+    timing.add_argument("--ts", type=float, help="the sample period, s")
+    parser.add_argument("--op-range", nargs=2, type=float, metavar=("LO", "HI"),
+                        help="OP's range when it is not 0-100 %%")
+    parser.add_argument("--process", choices=["self-regulating", "integrating"],
+                        help="the process type (default: read from the record)")
+    parser.add_argument("--gaps", choices=["interpolate", "refuse"], default="interpolate",
+                        help="missing samples (NaN): interpolated (default) or refused")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.add_argument("--plot", help="write the traces and the PV-OP plot to this PNG")
+    return parser
+
+
+def _number(value, unit=""):
+    return "n/a" if value is None or not math.isfinite(value) else f"{value:.4g}{unit}"
+
+
+def report_lines(found):
+    verdict = {True: "sticky", False: "not sticky", None: "cannot tell"}[found.stiction]
+    lines = [f"verdict: {verdict} (score {_number(found.score)}): {found.reason}"]
+    if found.stiction:
+        lines.append(f"S = {_number(found.S, ' %')}, J = {_number(found.J, ' %')} "
+                     "(% of travel)")
+    if found.process:
+        lines.append(f"process: {found.process}; cycle period {_number(found.period, ' s')}; "
+                     f"samples {found.window[0]}-{found.window[1]} at {found.ts:g} s")
+    for method in found.methods:
+        said = {True: "stiction", False: "no stiction", None: "-"}[method.verdict]
+        lines.append(f"  {method.name:20s} {said:12s} {_number(method.value):>8s}  "
+                     f"({method.threshold}; {method.reference})")
+    for finding in found.quality:
+        lines.append(f"  data: {finding.note}")
+    return lines
+
+
+def run(args):
+    from . import detect
+
+    table = read_table(args.file)
+    op = numeric_column(table, args.file, args.op, "OP")
+    pv = numeric_column(table, args.file, args.pv, "PV")
+    sp = numeric_column(table, args.file, args.sp, "SP") if args.sp else None
+    stamps = time_column(table, args.file, args.time) if args.time else None
+    found = detect(op, pv, args.ts, time=stamps, sp=sp, process=args.process,
+                   op_range=args.op_range, gaps=args.gaps)
+    if args.json:
+        print(json.dumps(found.as_dict(), indent=2))
+    else:
+        print("\n".join(report_lines(found)))
+    if args.plot:
+        try:
+            from .figure import draw
+
+            draw(found, args.plot)
+            if not args.json:
+                print(f"figure: {args.plot}")
+        except Exception as error:  # a figure never ends the command: the verdict stands
+            print(f"stictionvalve detect: the figure {args.plot} was not written: "
+                  f"{str(error).splitlines()[0] if str(error) else type(error).__name__}",
+                  file=sys.stderr)
+    return 0

@@ -1,0 +1,82 @@
+"""The figures of a cycle that the methods and the combined verdict read, in one place.
+
+All are computed on the analysed window (OP and the control error, detrended), with the cycle's
+period in samples:
+- regularity, correlation: the oscillation test's (`oscillation`);
+- ccf_phase: |phase| of Horch's cross-correlation lobe (`horch.ccf_phase`);
+- rho_1, rho_2: Horch's derivative distributions, first and second difference (`horch`);
+- ngi, nli: bicoherence indices (`bicoherence`);
+- si_op, si_pv: He's triangle-against-sine index of OP and of PV (`shape`);
+- harmonics_op, harmonics_pv: the amplitude at 2 and 3 times the cycle's frequency over the
+  amplitude at the cycle's, from the spectrum: a stick-slip cycle is a triangle in OP and a
+  square-ish wave in PV (odd harmonics a ninth and a third of the fundamental), a cycle
+  brought in from outside is closer to a sine (the bicoherence sees only even harmonics, so
+  a symmetric square wave has none);
+- spectral_phase: |angle| of OP against -PV at the cycle's frequency (the cross-spectrum's
+  phase, pi/2 when OP is PV's integral, 0 when OP mirrors PV), Horch's idea read from the
+  spectrum rather than from zero crossings.
+"""
+
+import math
+
+import numpy as np
+
+from . import bicoherence, horch, oscillation, shape
+
+NAMES = ("regularity", "correlation", "ccf_phase", "rho_1", "rho_2", "ngi", "nli", "si_op",
+         "si_pv", "harmonics_op", "harmonics_pv", "spectral_phase")
+
+
+def shape_index(signal, period):
+    smooth = oscillation.smoothed(signal, period)
+    reference = oscillation.band_passed(smooth, period, 0.3, 3.0)
+    return shape.stiction_index(smooth - np.mean(smooth), reference)
+
+
+def _peak(spectrum, frequency, centre):
+    """The largest |spectrum| within 20 % of `centre` (and its index)."""
+    near = np.flatnonzero(np.abs(frequency - centre) <= 0.2 * centre)
+    if near.size == 0:
+        return 0.0, None
+    best = near[np.argmax(np.abs(spectrum[near]))]
+    return float(np.abs(spectrum[best])), int(best)
+
+
+def harmonic_ratio(signal, period):
+    """(|X(2 f0)| + |X(3 f0)|) / |X(f0)| with f0 the spectral peak near 1 / period."""
+    windowed = (signal - np.mean(signal)) * np.hanning(len(signal))
+    spectrum = np.fft.rfft(windowed)
+    frequency = np.fft.rfftfreq(len(signal))
+    fundamental, at = _peak(spectrum, frequency, 1.0 / period)
+    if at is None or fundamental == 0 or 3 * frequency[at] >= 0.5:
+        return math.nan
+    second, _ = _peak(spectrum, frequency, 2 * frequency[at])
+    third, _ = _peak(spectrum, frequency, 3 * frequency[at])
+    return (second + third) / fundamental
+
+
+def spectral_phase(op, y, period):
+    u = (op - np.mean(op)) * np.hanning(len(op))
+    v = -(y - np.mean(y)) * np.hanning(len(y))
+    cross = np.fft.rfft(u) * np.conj(np.fft.rfft(v))
+    frequency = np.fft.rfftfreq(len(op))
+    _, at = _peak(np.fft.rfft(v), frequency, 1.0 / period)
+    if at is None:
+        return math.nan
+    return abs(float(np.angle(cross[at])))
+
+
+def figures(op, y, period, regularity, correlation):
+    """The dict of NAMES for the window (op, y) whose cycle spans `period` samples."""
+    op_s = oscillation.smoothed(op, period)
+    y_s = oscillation.smoothed(y, period)
+    phase, _ = horch.ccf_phase(op_s, y_s, period)
+    derivative_input = oscillation.band_passed(y, period, 0.0, 5.0)
+    ngi, nli = bicoherence.indices(bicoherence.decimated(y, period))
+    return {"regularity": min(regularity, 10.0), "correlation": correlation,
+            "ccf_phase": abs(phase), "rho_1": horch.derivative_rho(derivative_input, 1),
+            "rho_2": horch.derivative_rho(derivative_input, 2), "ngi": ngi, "nli": nli,
+            "si_op": shape_index(op, period), "si_pv": shape_index(y, period),
+            "harmonics_op": harmonic_ratio(op_s, period),
+            "harmonics_pv": harmonic_ratio(y_s, period),
+            "spectral_phase": spectral_phase(op_s, y_s, period)}

@@ -1,0 +1,235 @@
+"""A plant record made fit to analyse, and what was found in it on the way (`quality`).
+
+Historian exports are not simulations: their time stamps repeat or skip, their samples are
+compressed (the last stored value repeats until the signal leaves a dead band), their PV is
+quantised, a transmitter can be dead, OP can be in another range than 0-100 %. Each of these is
+found, written into `quality` as a Finding, and either mended (compression: linear
+interpolation between the stored points, as Thornhill, Choudhury and Shah, Control Eng.
+Practice 2004, recommend for compressed data; irregular stamps: resampled; short gaps:
+interpolated) or reported as the reason the record cannot tell. `UnusableRecord` (a ValueError)
+is raised only for input that is not a record at all (wrong shapes, no sample period).
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+COMPRESSED_SHARE = 0.3  # repeats above this share are read as historian compression
+QUANTISED_LEVELS = 0.1  # fewer distinct values than this share of the samples
+MOVING_SP_SHARE = 0.3  # a set point that changes on more samples than this moves
+MAX_GAP_SHARE = 0.2
+MIN_SAMPLES = 100
+OP_RANGE_TOLERANCE = 1.0  # % of travel beyond 0-100 still read as percent
+
+
+class UnusableRecord(ValueError):
+    """Input that is not a record: the message says what and where."""
+
+
+@dataclass(frozen=True)
+class Finding:
+    kind: str
+    note: str
+    value: float = float("nan")
+
+    def as_dict(self):
+        return {"kind": self.kind, "note": self.note, "value": self.value}
+
+
+@dataclass
+class Record:
+    op: np.ndarray  # % of travel (scaled from op_range when given)
+    pv: np.ndarray
+    sp: np.ndarray  # None without a set point
+    ts: float
+    op_in_percent: bool
+    quality: list = field(default_factory=list)
+    cannot_tell: str = None  # the reason, when the record cannot answer
+
+
+def _array(values, name):
+    try:
+        array = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise UnusableRecord(f"{name} is not numeric: {error}") from None
+    if array.ndim != 1:
+        raise UnusableRecord(f"{name} must be one-dimensional, not of shape {array.shape}")
+    return array
+
+
+def _seconds(time):
+    time = np.asarray(time)
+    if np.issubdtype(time.dtype, np.datetime64):
+        return (time - time[0]).astype("timedelta64[ns]").astype(np.float64) / 1e9
+    return _array(time, "time")
+
+
+def _regular_grid(time, signals, quality):
+    """Signals on a regular grid of the median step: repeated stamps dropped (the first kept),
+    irregular ones resampled linearly. Refuses stamps that go backwards."""
+    steps = np.diff(time)
+    if not np.all(np.isfinite(time)):
+        bad = int(np.flatnonzero(~np.isfinite(time))[0])
+        raise UnusableRecord(f"time[{bad}] = {time[bad]} is not a time")
+    backwards = np.flatnonzero(steps < 0)
+    if backwards.size:
+        k = int(backwards[0]) + 1
+        raise UnusableRecord(f"time goes backwards at sample {k} ({time[k - 1]} -> {time[k]} s)")
+    repeated = steps == 0
+    if repeated.any():
+        quality.append(Finding("repeated_stamps", f"{int(repeated.sum())} repeated time stamps "
+                               "(the first sample of each kept)", float(repeated.sum())))
+        keep = np.r_[True, ~repeated]
+        time, signals = time[keep], [None if s is None else s[keep] for s in signals]
+        steps = np.diff(time)
+    if len(time) < 2:
+        raise UnusableRecord("the time column holds fewer than two distinct stamps")
+    ts = float(np.median(steps))
+    if np.max(np.abs(steps - ts)) > 0.01 * ts:
+        skipped = int(np.sum(steps > 1.5 * ts))
+        quality.append(Finding("irregular_stamps", f"irregular time stamps ({skipped} skipped, "
+                               f"steps {steps.min():g}-{steps.max():g} s): resampled every "
+                               f"{ts:g} s", float(skipped)))
+        grid = np.arange(time[0], time[-1] + 0.5 * ts, ts)
+        signals = [None if s is None else np.interp(grid, time, s) for s in signals]
+    return ts, signals
+
+
+def _fill_gaps(values, name, gaps, quality):
+    bad = ~np.isfinite(values)
+    if not bad.any():
+        return values
+    first = int(np.flatnonzero(bad)[0])
+    if gaps == "refuse":
+        raise UnusableRecord(f"{name}[{first}] = {values[first]} is not a finite number "
+                             "(gaps='interpolate' fills short gaps)")
+    if bad.mean() > MAX_GAP_SHARE:
+        raise UnusableRecord(f"{name} is missing on {bad.mean():.0%} of the samples (first at "
+                             f"row {first}): too many gaps to analyse")
+    good = np.flatnonzero(~bad)
+    filled = np.interp(np.arange(len(values)), good, values[good])
+    quality.append(Finding("gaps", f"{name} had {int(bad.sum())} missing samples (first at row "
+                           f"{first}), interpolated", float(bad.sum())))
+    return filled
+
+
+def repeated_share(values):
+    return float(np.mean(values[1:] == values[:-1])) if len(values) > 1 else 0.0
+
+
+def interpolate_held(values):
+    """Linear interpolation between the samples where a held (compressed) signal changes: the
+    historian stored those, the repeats are its filling."""
+    changes = np.r_[0, np.flatnonzero(values[1:] != values[:-1]) + 1]
+    if changes[-1] != len(values) - 1:
+        changes = np.r_[changes, len(values) - 1]
+    return np.interp(np.arange(len(values)), changes, values[changes])
+
+
+def _compression(values, name, quality):
+    share = repeated_share(values)
+    if share <= COMPRESSED_SHARE:
+        return values
+    quality.append(Finding("compression", f"{share:.0%} of {name}'s samples repeat the one "
+                           "before (historian compression): interpolated between the stored "
+                           "points", share))
+    return interpolate_held(values)
+
+
+def _quantisation(values, name, quality):
+    levels = np.unique(values)
+    if len(levels) < QUANTISED_LEVELS * len(values) and len(levels) > 1:
+        quantum = float(np.min(np.diff(levels)))
+        quality.append(Finding("quantisation", f"{name} takes {len(levels)} distinct values "
+                               f"(steps of {quantum:.3g}): quantised", quantum))
+
+
+def _dead(values, name):
+    """Why `values` says nothing (constant, or all but zero), or None."""
+    span = float(np.ptp(values))
+    scale = float(np.max(np.abs(values)))
+    if span == 0 or scale < 1e-30 or span <= 1e-12 * scale:
+        return f"{name} is constant ({values[0]:.3g}): the transmitter looks dead"
+    return None
+
+
+def _longest_run(values):
+    same = np.r_[False, values[1:] == values[:-1]]
+    best = run = 0
+    for flag in same:
+        run = run + 1 if flag else 0
+        best = max(best, run)
+    return best + 1 if best else 0
+
+
+def prepare(op, pv, ts=None, *, time=None, sp=None, op_range=None, gaps="interpolate"):
+    """The Record of OP and PV (and SP) sampled every `ts` s or at the stamps `time`."""
+    if gaps not in ("interpolate", "refuse"):
+        raise UnusableRecord(f"gaps = {gaps!r} must be 'interpolate' or 'refuse'")
+    op, pv = _array(op, "op"), _array(pv, "pv")
+    sp = None if sp is None else _array(sp, "sp")
+    for name, values in (("pv", pv), ("sp", sp)):
+        if values is not None and len(values) != len(op):
+            raise UnusableRecord(f"op has {len(op)} samples and {name} {len(values)}: a record "
+                                 "has one length")
+    quality = []
+    if time is not None:
+        seconds = _seconds(time)
+        if len(seconds) != len(op):
+            raise UnusableRecord(f"time has {len(seconds)} rows and op {len(op)}")
+        given = ts
+        ts, (op, pv, sp) = _regular_grid(seconds, [op, pv, sp], quality)
+        if given is not None and abs(given - ts) > 0.01 * ts:
+            quality.append(Finding("sample_period", f"ts = {given:g} s was given but the time "
+                                   f"column steps by {ts:g} s: the time column is used", ts))
+    elif ts is None:
+        raise UnusableRecord("give the sample period (ts) or the time column")
+    if not (np.isfinite(ts) and ts > 0):
+        raise UnusableRecord(f"ts = {ts} must be a finite number > 0")
+    if len(op) < MIN_SAMPLES:
+        raise UnusableRecord(f"the record has {len(op)} samples: at least {MIN_SAMPLES} are "
+                             "needed to see an oscillation")
+    op = _fill_gaps(op, "op", gaps, quality)
+    pv = _fill_gaps(pv, "pv", gaps, quality)
+    if sp is not None:
+        sp = _fill_gaps(sp, "sp", gaps, quality)
+    record = Record(op=op, pv=pv, sp=sp, ts=float(ts), op_in_percent=True, quality=quality)
+    dead = _dead(pv, "PV")
+    if dead:
+        quality.append(Finding("dead_pv", dead, float(pv[0])))
+        record.cannot_tell = dead
+        return record
+    if np.ptp(op) == 0:
+        record.cannot_tell = (f"OP never moves ({op[0]:.3g}): the loop is in manual or OP is "
+                              "saturated, so the record says nothing about the valve")
+        quality.append(Finding("frozen_op", record.cannot_tell, float(op[0])))
+        return record
+    run = _longest_run(pv)
+    if run > 0.3 * len(pv) and repeated_share(pv) < 0.95:
+        quality.append(Finding("frozen_pv", f"PV holds one value for {run} samples in a row "
+                               f"({run / len(pv):.0%} of the record): a frozen transmitter or "
+                               "a stopped historian tag?", float(run)))
+    _quantisation(pv, "PV", quality)
+    pv = _compression(pv, "PV", quality)
+    op = _compression(op, "OP", quality)
+    if op_range is not None:
+        low, high = (float(v) for v in op_range)
+        if not (np.isfinite(low) and np.isfinite(high) and high > low):
+            raise UnusableRecord(f"op_range = ({low:g}, {high:g}) must be two numbers, low < "
+                                 "high")
+        op = 100.0 * (op - low) / (high - low)
+        quality.append(Finding("op_range", f"OP scaled from {low:g}-{high:g} to 0-100 %"))
+    low, high = float(np.min(op)), float(np.max(op))
+    if low < -OP_RANGE_TOLERANCE or high > 100 + OP_RANGE_TOLERANCE:
+        record.op_in_percent = False
+        quality.append(Finding("op_outside_range", f"OP runs {low:.4g} to {high:.4g}, not in "
+                               "0-100 %: give its range (op_range / --op-range) for S and J in "
+                               "% of travel; nothing was clipped", high))
+    if sp is not None:
+        moving = float(np.mean(sp[1:] != sp[:-1]))
+        if moving > MOVING_SP_SHARE:
+            quality.append(Finding("moving_sp", f"the set point moves on {moving:.0%} of the "
+                                   "samples (a cascade secondary?): the control error is "
+                                   "analysed", moving))
+    record.op, record.pv, record.sp = op, pv, sp
+    return record

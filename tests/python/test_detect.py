@@ -1,0 +1,185 @@
+"""`stictionvalve.detect` (issue 22) on loops made here in plain Python (the reference revised
+valve, a PI controller, a first-order process with dead time; nothing of the Rust core): a
+sticky valve's limit cycle is called sticky, an outside oscillation through a linear valve and
+plain noise are not; and what a historian does to a record is found and said, not hidden."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from stictionvalve import detect
+from stictionvalve.detection import UnusableRecord
+from stictionvalve.detection.record import interpolate_held, repeated_share
+
+from isa.reference import RevisedValve
+
+
+def plain_loop(fs, fd, samples=2500, ts=1.0, outside=None, load_sd=0.02, seed=0):
+    """(op, pv) of PI + valve + FOPDT (K 1.5, tau 20 s, theta 3 s) at ts; `outside` is
+    (amplitude %, period s) of a sinusoidal load at the process input; fs = fd = 0 is a
+    linear valve."""
+    rng = np.random.default_rng(seed)
+    gain, tau, delay = 1.5, 20.0, 3
+    kc, ti = tau / (gain * 2 * delay), tau
+    pole = math.exp(-ts / tau)
+    valve = RevisedValve(50.0, fs, fd)
+    pv, integral, load = 75.0, 50.0, 0.0
+    inputs = [50.0] * (delay + 1)
+    ops, pvs = [], []
+    for k in range(samples):
+        error = 75.0 - pv
+        op = kc * error + integral
+        if 0 < op < 100:
+            integral += kc * ts / ti * error
+        op = min(max(op, 0.0), 100.0)
+        mv = valve.sample(op) if fs > 0 else op
+        load = 0.9 * load + rng.normal(0, load_sd)
+        # A constant 1 % load at the process input: a stuck valve leaves an error to act on.
+        disturbance = 1.0 + load + (outside[0] * math.sin(2 * math.pi * k * ts / outside[1])
+                              if outside else 0.0)
+        inputs.append(mv + disturbance)
+        pv = pole * pv + gain * (1 - pole) * inputs[-1 - delay]
+        ops.append(op)
+        pvs.append(pv + rng.normal(0, 0.02))
+    return np.array(ops[500:]), np.array(pvs[500:])
+
+
+def test_a_sticky_valves_limit_cycle_is_called_sticky():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    found = detect(op, pv, ts=1.0)
+    assert found.stiction is True, (found.reason, found.methods)
+    assert found.score >= 0.5
+    assert found.cycle["oscillates"]
+    assert {m.name for m in found.methods} >= {"horch_ccf", "curve_fitting", "bicoherence"}
+    # S is read within a third from OP's swing about a stuck valve (S = 4.5 % here).
+    assert 3.0 < found.S < 6.0, found.S
+
+
+def test_an_outside_oscillation_through_a_linear_valve_is_not_stiction():
+    op, pv = plain_loop(fs=0.0, fd=0.0, outside=(3.0, 40.0))
+    found = detect(op, pv, ts=1.0)
+    assert found.cycle["oscillates"]
+    assert found.stiction is False, (found.reason, found.methods)
+    assert "disturbance" in found.reason
+
+
+def test_noise_through_a_linear_valve_is_not_stiction():
+    op, pv = plain_loop(fs=0.0, fd=0.0, load_sd=0.5)
+    found = detect(op, pv, ts=1.0)
+    assert found.stiction is False
+    assert math.isnan(found.S) and math.isnan(found.J)
+
+
+def test_a_dead_transmitter_cannot_tell_and_says_so():
+    op, _ = plain_loop(fs=3.0, fd=1.5, samples=1500)
+    found = detect(op, np.full(len(op), 3.5e-44), ts=10.0)
+    assert found.stiction is None
+    assert "dead" in found.reason
+    assert [q.kind for q in found.quality] == ["dead_pv"]
+
+
+def test_op_that_never_moves_cannot_tell():
+    found = detect(np.full(500, 40.0), np.random.default_rng(0).normal(size=500), ts=1.0)
+    assert found.stiction is None and "OP never moves" in found.reason
+
+
+def test_compression_is_found_and_mended_by_interpolation():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    held = pv.copy()
+    held[1::3] = held[:-1:3]  # every third sample repeats the one before (compression-like)
+    held[2::3] = held[1::3][: len(held[2::3])]
+    found = detect(op, held, ts=1.0)
+    kinds = [q.kind for q in found.quality]
+    assert "compression" in kinds
+    assert found.stiction is True
+
+
+def test_interpolating_a_held_signal_restores_its_ramps():
+    held = np.array([0.0, 0.0, 0.0, 3.0, 3.0, 6.0])
+    assert interpolate_held(held).tolist() == [0.0, 1.0, 2.0, 3.0, 4.5, 6.0]
+    assert repeated_share(held) == pytest.approx(3 / 5)
+    assert repeated_share(np.arange(6.0)) == 0
+
+
+def test_quantisation_is_found():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    found = detect(op, np.round(pv / 0.5) * 0.5, ts=1.0)
+    quantised = [q for q in found.quality if q.kind == "quantisation"]
+    assert quantised and quantised[0].value == pytest.approx(0.5)
+
+
+def test_op_outside_percent_is_reported_not_clipped_and_op_range_scales_it():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    raw = 389 + 6 * op / 100  # 389-395 as in the issue's record
+    found = detect(raw, pv, ts=1.0)
+    assert "op_outside_range" in [q.kind for q in found.quality]
+    assert math.isnan(found.S)  # no S in % of travel from OP in unknown units
+    assert found.signals["op"].min() > 388  # OP as it was: nothing clipped to 100
+    scaled = detect(raw, pv, ts=1.0, op_range=(389, 395))
+    assert "op_outside_range" not in [q.kind for q in scaled.quality]
+    assert scaled.signals["op"].max() <= 100
+
+
+def test_time_stamps_repeated_irregular_and_backwards():
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=1500)
+    time = np.arange(len(op)) * 10.0
+    repeated = np.r_[time[:100], time[99], time[100:-1]]
+    found = detect(op, pv, time=repeated)
+    assert "repeated_stamps" in [q.kind for q in found.quality] and found.ts == 10.0
+    skipped = np.delete(np.arange(len(op) + 5) * 10.0, [10, 20, 30, 40, 50])
+    found = detect(op, pv, time=skipped)
+    assert "irregular_stamps" in [q.kind for q in found.quality]
+    assert found.ts == 10.0
+    backwards = time.copy()
+    backwards[200] = backwards[198]
+    with pytest.raises(UnusableRecord, match="time goes backwards at sample 200"):
+        detect(op, pv, time=backwards)
+    stamps = np.datetime64("2026-03-01T06:00") + (time * 1e3).astype("timedelta64[ms]")
+    assert detect(op, pv, time=stamps).ts == 10.0
+
+
+def test_gaps_are_interpolated_or_refused_by_name():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    pv[300:305] = np.nan
+    found = detect(op, pv, ts=1.0)
+    assert "gaps" in [q.kind for q in found.quality]
+    with pytest.raises(UnusableRecord, match=r"pv\[300\] = nan"):
+        detect(op, pv, ts=1.0, gaps="refuse")
+
+
+def test_a_moving_set_point_is_reported_and_the_error_analysed():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    sp = 75 + np.cumsum(np.random.default_rng(1).normal(0, 1e-3, len(pv)))
+    found = detect(op, pv, ts=1.0, sp=sp)
+    assert "moving_sp" in [q.kind for q in found.quality]
+    assert found.stiction is True
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    (dict(ts=None), "give the sample period"),
+    (dict(ts=0.0), "ts = 0.0 must be"),
+    (dict(ts=1.0, process="flow"), "process = 'flow'"),
+    (dict(ts=1.0, op_range=(5, 5)), "op_range"),
+])
+def test_input_that_is_no_record_is_refused_by_name(kwargs, message):
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=800)
+    with pytest.raises(UnusableRecord, match=message):
+        detect(op, pv, **kwargs)
+
+
+def test_wrong_shapes_and_short_records_are_refused():
+    with pytest.raises(UnusableRecord, match="one length"):
+        detect(np.ones(200), np.ones(201), ts=1.0)
+    with pytest.raises(UnusableRecord, match="at least 100"):
+        detect(np.arange(50.0), np.arange(50.0), ts=1.0)
+
+
+def test_the_result_is_json():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    text = json.dumps(detect(op, pv, ts=1.0).as_dict())
+    back = json.loads(text)
+    assert back["stiction"] is True
+    assert {m["name"] for m in back["methods"]} >= {"horch_ccf", "curve_fitting"}
+    assert all(set(m) == {"name", "verdict", "value", "threshold", "reference"}
+               for m in back["methods"])

@@ -1,0 +1,136 @@
+"""`stictionvalve detect FILE ...` (SPEC section 9): a verdict and exit 0 on a historian-like
+export (time stamps, compression), JSON on request, a figure that cannot be written said on one
+line without changing the verdict; exit 2 and one line, never a traceback, for a battery of
+unusable files; and `--help` of every command works."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from test_detect import plain_loop
+
+CLI = Path(sys.executable).with_name("stictionvalve")
+
+
+def run(*args):
+    return subprocess.run([str(CLI), *map(str, args)], capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def export(tmp_path_factory):
+    """A sticky loop at 1 s, exported as a historian would: stamps, OP held (compressed)."""
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    held = op.copy()
+    held[1::2] = held[:-1:2]
+    stamps = pd.Timestamp("2026-03-01 06:00") + pd.to_timedelta(np.arange(len(op)), unit="s")
+    path = tmp_path_factory.mktemp("detect") / "fic101.csv"
+    pd.DataFrame({"timestamp": stamps, "FIC101.OP": held, "FIC101.PV": pv,
+                  "FIC101.SP": 75.0}).to_csv(path, index=False)
+    return path
+
+
+ARGS = ("--op", "FIC101.OP", "--pv", "FIC101.PV")
+
+
+def test_detect_prints_the_verdict_every_method_and_the_data_findings(export, tmp_path):
+    figure = tmp_path / "fic101.png"
+    result = run("detect", export, *ARGS, "--sp", "FIC101.SP", "--time", "timestamp",
+                 "--plot", figure)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert lines[0].startswith("verdict: sticky"), result.stdout
+    for name in ("horch_ccf", "horch_derivative_1", "bicoherence", "curve_fitting",
+                 "apparent_stiction"):
+        assert any(line.strip().startswith(name) for line in lines), name
+    assert any("historian compression" in line for line in lines)
+    assert "at 1 s" in result.stdout  # the time column's step, not a default
+    assert figure.stat().st_size > 10_000
+
+
+def test_detect_json_is_the_detection(export):
+    result = run("detect", export, *ARGS, "--ts", "1", "--json")
+    assert result.returncode == 0, result.stderr
+    found = json.loads(result.stdout)
+    assert found["stiction"] is True and 0 <= found["score"] <= 1
+    assert found["S"] > 0 and found["J"] >= 0
+
+
+def test_a_figure_that_cannot_be_written_leaves_the_verdict(export, tmp_path):
+    result = run("detect", export, *ARGS, "--ts", "1", "--plot",
+                 tmp_path / "no" / "such" / "folder" / "x.png")
+    assert result.returncode == 0
+    assert result.stdout.startswith("verdict:")
+    assert len(result.stderr.strip().splitlines()) == 1 and "was not written" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def _files(folder):
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=800)
+    good = pd.DataFrame({"t": np.arange(len(op)) * 1.0, "op": op, "pv": pv})
+    cases = {}
+    cases["folder"] = folder / "a_folder"
+    cases["folder"].mkdir()
+    cases["empty"] = folder / "empty.csv"
+    cases["empty"].write_text("")
+    cases["header only"] = folder / "header.csv"
+    cases["header only"].write_text("t,op,pv\n")
+    text = good.astype(object)
+    text.loc[123, "pv"] = "abc"
+    cases["text cell"] = folder / "text.csv"
+    text.to_csv(cases["text cell"], index=False)
+    cases["bool column"] = folder / "bool.parquet"
+    good.assign(op=good.op > 50).to_parquet(cases["bool column"])
+    cases["duplicated column"] = folder / "duplicated.csv"
+    cases["duplicated column"].write_text("t,op,op,pv\n" + "\n".join(
+        f"{k},{a},{a},{b}" for k, (a, b) in enumerate(zip(op, pv))))
+    cases["text named parquet"] = folder / "text.parquet"
+    cases["text named parquet"].write_text("t,op,pv\n1,2,3\n")
+    backwards = good.copy()
+    backwards.loc[200, "t"] = 10.0
+    cases["backwards time"] = folder / "backwards.csv"
+    backwards.to_csv(cases["backwards time"], index=False)
+    cases["short"] = folder / "short.csv"
+    good.head(30).to_csv(cases["short"], index=False)
+    cases["missing"] = folder / "missing.csv"
+    return cases
+
+
+EXPECTED = {
+    "folder": "is a folder", "empty": "empty", "header only": "no rows",
+    "text cell": "column 'pv' (PV), row 125 of the file: 'abc' is not a number",
+    "bool column": "true/false", "duplicated column": "more than once",
+    "text named parquet": "not a readable Parquet file",
+    "backwards time": "time goes backwards at sample 200", "short": "at least 100",
+    "missing": "no such file",
+}
+
+
+@pytest.mark.parametrize("case", sorted(EXPECTED))
+def test_unusable_files_get_exit_2_and_one_line_naming_the_file(tmp_path, case):
+    path = _files(tmp_path)[case]
+    result = run("detect", path, "--op", "op", "--pv", "pv", "--time", "t")
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert "Traceback" not in result.stderr
+    assert EXPECTED[case] in lines[0], lines[0]
+    if case not in ("backwards time", "short"):
+        assert path.name in lines[0]
+
+
+def test_a_missing_column_is_named_with_the_columns_there(export):
+    result = run("detect", export, "--op", "OP", "--pv", "FIC101.PV", "--ts", "10")
+    assert result.returncode == 2
+    assert "no column 'OP'" in result.stderr and "FIC101.OP" in result.stderr
+
+
+@pytest.mark.parametrize("command", [[], ["fit"], ["sweep"], ["detect"]])
+def test_help_of_every_command_works(command):
+    result = run(*command, "--help")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.startswith("usage: stictionvalve")

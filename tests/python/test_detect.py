@@ -52,8 +52,9 @@ def test_a_sticky_valves_limit_cycle_is_called_sticky():
     assert found.score >= 0.5
     assert found.cycle["oscillates"]
     assert {m.name for m in found.methods} >= {"horch_ccf", "curve_fitting", "bicoherence"}
-    # S is read within a third from OP's swing about a stuck valve (S = 4.5 % here).
+    # S = 4.5 % here: the quantifier gets within a third (its benchmark error is larger).
     assert 3.0 < found.S < 6.0, found.S
+    assert 0 <= found.J <= 1.5 * found.S
 
 
 def test_an_outside_oscillation_through_a_linear_valve_is_not_stiction():

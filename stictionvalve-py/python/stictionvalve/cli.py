@@ -30,10 +30,14 @@ def contour(fit, path):
     import numpy as np
 
     fig, ax = plt.subplots(figsize=(6, 5))
-    levels = np.quantile(fit.loss_grid, np.linspace(0, 1, 25))
-    shown = ax.contourf(fit.j_grid, fit.s_grid, np.log10(fit.loss_grid + 1e-12),
-                        levels=np.log10(np.unique(levels) + 1e-12), cmap="viridis")
-    fig.colorbar(shown, label="log10 loss (mean squared MV error, %²)")
+    levels = np.unique(np.quantile(fit.loss_grid, np.linspace(0, 1, 25)))
+    if len(levels) >= 2:
+        shown = ax.contourf(fit.j_grid, fit.s_grid, np.log10(fit.loss_grid + 1e-12),
+                            levels=np.log10(levels + 1e-12), cmap="viridis")
+        fig.colorbar(shown, label="log10 loss (mean squared MV error, %²)")
+    else:  # a flat loss (the record cannot tell S and J): nothing to contour
+        ax.text(0.5, 0.5, "the loss is the same everywhere", ha="center",
+                transform=ax.transAxes)
     ax.plot([fit.J], [fit.S], "r+", markersize=14, label=f"fit: S = {fit.S:.3f}, J = {fit.J:.3f}")
     ax.set_xlabel("J = fs - fd (% of travel)")
     ax.set_ylabel("S = fs + fd (% of travel)")
@@ -44,25 +48,74 @@ def contour(fit, path):
     plt.close(fig)
 
 
+def draw_map(fit, plot):
+    """The loss map, or one line on stderr when it cannot be drawn: a figure never ends the
+    command."""
+    try:
+        contour(fit, plot)
+        print(f"loss map: {plot}")
+    except Exception as error:  # noqa: BLE001 - the estimate printed above stands
+        first = str(error).splitlines()[0] if str(error) else type(error).__name__
+        print(f"stictionvalve fit: the loss map {plot} was not written: {first}",
+              file=sys.stderr)
+
+
+LONG_RECORD = 20_000
+
+
+def _thinned(values, every, name):
+    if every < 1:
+        raise ValueError(f"--every {every} must be at least 1")
+    if len(values) > LONG_RECORD * every:
+        print(f"stictionvalve fit: {name} has {len(values)} samples; the fit takes about "
+              f"{len(values) / 2000:.0f} s or more. --every N keeps one sample in N",
+              file=sys.stderr)
+    return values[::every]
+
+
+def _sample_period(args):
+    """The PV record's sample period: --ts, or the step of the --time column."""
+    if args.time:
+        from .detection.record import regular_grid
+        from .table import read_table, time_column
+
+        stamps = time_column(read_table(args.file), args.file, args.time)
+        seconds = (stamps - stamps[0]).astype("timedelta64[ns]").astype(float) / 1e9 if (
+            stamps.dtype.kind == "M") else stamps
+        quality = []
+        ts, _ = regular_grid(seconds, [], quality)
+        if quality:
+            raise ValueError(f"{args.file}: {quality[0].note.split(':')[0]}: the fit needs "
+                             "evenly spaced samples (`stictionvalve detect` resamples)")
+        return ts
+    if args.ts is None:
+        raise ValueError("with --pv, give the sample period (--ts) or the time column (--time)")
+    return args.ts
+
+
 def fit_command(args):
     from . import MODELS, compare_models, fit_loop, fit_valve
 
     if args.pv:
+        if args.model == "all":
+            raise ValueError("--model all compares the valve models on an OP-MV record (--mv); "
+                             "with --pv give one model")
+        ts = _sample_period(args) * args.every
         op, pv = read_record(args.file, args.op, args.pv)
-        model = "revised" if args.model == "all" else args.model
-        fit = fit_loop(op, pv, args.ts, model=model)
+        op, pv = _thinned(op, args.every, args.file), pv[::args.every]
+        model = args.model
+        fit = fit_loop(op, pv, ts, model=model)
         print(f"{model}: S = {fit.S:.4f} %, J = {fit.J:.4f} % (fs = {fit.fs:.4f} %, fd = "
               f"{fit.fd:.4f} %), loss = {fit.loss:.6g} (a linear valve: {fit.linear_loss:.6g})")
         gain = fit.b / (1 - fit.a) if fit.a != 1 else float("inf")
         print(f"process: gain {gain:.4g} PV/%, time constant "
-              f"{fit.time_constant_samples * args.ts:.4g} s, dead time {fit.delay * args.ts:g} s")
+              f"{fit.time_constant_samples * ts:.4g} s, dead time {fit.delay * ts:g} s")
         if not fit.oscillates:
             print("the loop shows no clear stick-slip: S and J are not well determined")
-        plot = args.plot or Path(args.file).with_suffix(".loss.png")
-        contour(fit, plot)
-        print(f"loss map: {plot}")
+        draw_map(fit, args.plot or Path(args.file).with_suffix(".loss.png"))
         return
     op, mv = read_record(args.file, args.op, args.mv)
+    op, mv = _thinned(op, args.every, args.file), mv[::args.every]
     if args.model == "all":
         comparison = compare_models(op, mv)
         for model in MODELS:
@@ -78,9 +131,7 @@ def fit_command(args):
         if not fit.determined:
             print("the record does not pin fs down to 0.5 % of travel (too few break-aways): "
                   "other fs, fd fit as well")
-    plot = args.plot or Path(args.file).with_suffix(".loss.png")
-    contour(fit, plot)
-    print(f"loss map: {plot}")
+    draw_map(fit, args.plot or Path(args.file).with_suffix(".loss.png"))
 
 
 def sweep_command(args):
@@ -118,7 +169,11 @@ def main(argv=None):
     record = fit.add_mutually_exclusive_group(required=True)
     record.add_argument("--mv", help="the MV column (%% of travel): fit_valve")
     record.add_argument("--pv", help="the PV column, a closed loop without MV: fit_loop")
-    fit.add_argument("--ts", type=float, default=1.0, help="the sample period with --pv, s")
+    timing = fit.add_mutually_exclusive_group()
+    timing.add_argument("--ts", type=float, help="the sample period with --pv, s")
+    timing.add_argument("--time", help="the time column with --pv (seconds or time stamps)")
+    fit.add_argument("--every", type=int, default=1,
+                     help="keep one sample in N (a long record fits N times faster)")
     fit.add_argument("--model", default="revised", choices=[*MODELS, "all"])
     fit.add_argument("--plot", help="the contour map's PNG (default: FILE.loss.png)")
     sweep = commands.add_parser(

@@ -180,8 +180,7 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
     found.append(Method("apparent_stiction", None, ellipse, "the PV-OP ellipse's width along "
                         "OP (OP units)", bicoherence.REFERENCE_ELLIPSE))
     if stiction and quantify_friction and record.op_in_percent:
-        detection.S, detection.J = quantify.friction(op_w, record.pv[window], record.ts,
-                                                     process, cycle.period)
+        detection.S, detection.J = quantify.friction(op_w, y_w, process, cycle.period)
     return detection
 
 

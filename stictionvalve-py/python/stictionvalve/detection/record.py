@@ -64,7 +64,7 @@ def _seconds(time):
     return _array(time, "time")
 
 
-def _regular_grid(time, signals, quality):
+def regular_grid(time, signals, quality):
     """Signals on a regular grid of the median step: repeated stamps dropped (the first kept),
     irregular ones resampled linearly. Refuses stamps that go backwards."""
     steps = np.diff(time)
@@ -178,7 +178,7 @@ def prepare(op, pv, ts=None, *, time=None, sp=None, op_range=None, gaps="interpo
         if len(seconds) != len(op):
             raise UnusableRecord(f"time has {len(seconds)} rows and op {len(op)}")
         given = ts
-        ts, (op, pv, sp) = _regular_grid(seconds, [op, pv, sp], quality)
+        ts, (op, pv, sp) = regular_grid(seconds, [op, pv, sp], quality)
         if given is not None and abs(given - ts) > 0.01 * ts:
             quality.append(Finding("sample_period", f"ts = {given:g} s was given but the time "
                                    f"column steps by {ts:g} s: the time column is used", ts))

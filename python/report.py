@@ -21,6 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import closed_loop  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent / "bench"))
 import detect_benchmark  # noqa: E402
+import detect_example  # noqa: E402
 import dataset_report  # noqa: E402
 import fit_report  # noqa: E402
 from isa import platforms, reference, suite  # noqa: E402
@@ -318,6 +319,8 @@ def blocks_to_html(markdown):
     for block in markdown.split("\n\n"):
         if block.startswith("|"):
             out.append(markdown_to_html(block))
+        elif block.startswith("```"):
+            out.append(f"<pre>{html.escape(block.strip('`').strip())}</pre>")
         elif block.startswith("!["):
             name = block[block.index("(") + 1:-1]
             out.append(f"<img src='{name}' alt='{name}'>")
@@ -348,7 +351,7 @@ def main():
     write_pages(table, time_pngs, phase_pngs, closed_loop.markdown(loop_rows), fmi3_section(table),
                 fit_report.section(OUT), dataset_report.section(OUT, ROOT / "target" / "dataset"
                                                                 / "report-sweep"),
-                detect_benchmark.section(OUT))
+                detect_example.section(OUT) + "\n\n" + detect_benchmark.section(OUT))
     print(compact_markdown_table(table))
 
 

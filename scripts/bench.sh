@@ -24,6 +24,7 @@ cargo bench --bench instances | tail -1 > target/bench/instances.json
 .venv/bin/python python/bench/fmpy_isa.py
 .venv/bin/python python/bench/simulate_speed.py
 .venv/bin/python python/bench/sweep_speed.py
+.venv/bin/python python/bench/detect_speed.py
 .venv/bin/python python/bench/summary.py
 # The report picks the table up (a section of its own).
 .venv/bin/python python/report.py > /dev/null

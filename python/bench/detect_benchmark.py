@@ -25,7 +25,7 @@ import time
 import numpy as np
 from stictionvalve.dataset.distribution import draw
 from stictionvalve.dataset.plant import Artefacts, gain_margin, plant_record
-from stictionvalve.detection import detect, oscillation
+from stictionvalve.detection import MIN_PERIOD_SAMPLES, detect, oscillation
 
 BENCH_SEED = 2026
 KINDS = (("sticky", 0.45), ("clean", 0.2), ("external", 0.2), ("tuning", 0.15))
@@ -173,6 +173,10 @@ def targets(cases):
     called-sticky share of stiction-free ones, median |S error| / S and |J error| / J where
     the verdict is True, median seconds a record)."""
     cycling = [c for c in cases if c.sticky and c.oscillates]
+    # Of those, the ones whose cycle the record samples 8 times or more (the rest "cannot
+    # tell": a shape of fewer samples is not read).
+    visible = [c for c in cycling
+               if (c.detection.cycle.get("period_samples") or 0) >= MIN_PERIOD_SAMPLES]
     free = [c for c in cases if not c.sticky]
     hits = [c for c in cases if c.sticky and c.detection.stiction is True
             and math.isfinite(c.detection.S)]
@@ -181,6 +185,8 @@ def targets(cases):
     return {
         "detected": np.mean([c.detection.stiction is True for c in cycling]) if cycling else
         math.nan,
+        "detected_visible": np.mean([c.detection.stiction is True for c in visible])
+        if visible else math.nan,
         "false_alarms": np.mean([c.detection.stiction is True for c in free]) if free else
         math.nan,
         "s_error": float(np.median(s_error)) if s_error else math.nan,
@@ -188,7 +194,7 @@ def targets(cases):
         "seconds": float(np.median([c.seconds for c in cases])),
         "seconds_sticky": float(np.median([c.seconds for c in cases
                                            if c.detection.stiction is True] or [math.nan])),
-        "counts": (len(cases), len(cycling), len(free), len(hits)),
+        "counts": (len(cases), len(cycling), len(free), len(hits), len(visible)),
     }
 
 
@@ -231,7 +237,7 @@ def section(out_dir, count=240):
             name = f"detect_{kind}.png"
             draw_detection(case.detection, Path(out_dir) / name)
             examples.append(f"![{kind} record {case.index}]({name})")
-    n, cycling, free, hits = measured["counts"]
+    n, cycling, free, hits, visible = measured["counts"]
     text = [
         f"`stictionvalve.detect` on {n} synthetic plant records (seed {BENCH_SEED}, held out "
         "from the combined model's training seed; `python/bench/detect_benchmark.py`): 751 "
@@ -240,7 +246,9 @@ def section(out_dir, count=240):
         "under noise, under an outside oscillation or behind an aggressively tuned "
         "controller. No real plant record was used to build or tune any of it.",
         f"Against the issue's synthetic targets: {measured['detected']:.0%} of the "
-        f"{cycling} sticky records whose PV cycles are called sticky (target 95 %); "
+        f"{cycling} sticky records whose PV cycles are called sticky (target 95 %), "
+        f"{measured['detected_visible']:.0%} of the {visible} whose cycle spans 8 samples or "
+        "more (the others, sampled too slowly for their cycle, get 'cannot tell'); "
         f"{measured['false_alarms']:.0%} of the {free} stiction-free records are (target at "
         f"most 5 %); where the verdict is True ({hits} records) S comes back with a median "
         f"relative error of {_fmt(measured['s_error'])} (target 0.10) and J "

@@ -134,12 +134,18 @@ def fit_command(args):
     draw_map(fit, args.plot or Path(args.file).with_suffix(".loss.png"))
 
 
+# A sweep in which more loops than this share fail exits 1: the dataset is not what was asked.
+FAILED_SHARE = 0.05
+
+
 def sweep_command(args):
     from .dataset import Settings, run
 
     settings = Settings(loops=args.loops, seed=args.seed, samples=args.samples,
                         partition_size=args.partition_size, engine=args.engine,
-                        fmu=str(Path(args.fmu).resolve()) if args.engine == "fmu" else "")
+                        fmu=str(Path(args.fmu).resolve()) if args.engine == "fmu" else "",
+                        every=args.every, compression=args.compression, quantum=args.quantum,
+                        cascade=args.cascade, external=args.external, fault=args.fault or "")
     try:
         outcome = run(settings, args.out, scheduler=args.scheduler, workers=args.workers,
                       progress=not args.quiet)
@@ -154,6 +160,11 @@ def sweep_command(args):
         print(f"partition {partition} not written: {reason}", file=sys.stderr)
     if outcome.unwritten:
         print("the same command again does the partitions not written", file=sys.stderr)
+        return 1
+    if outcome.failed > FAILED_SHARE * outcome.loops:
+        print(f"stictionvalve sweep: {outcome.failed} of {outcome.loops} loops failed (more "
+              f"than {FAILED_SHARE:.0%}); their reasons are in the labels' 'reason' column",
+              file=sys.stderr)
         return 1
     return 0
 
@@ -194,6 +205,19 @@ def main(argv=None):
     sweep.add_argument("--scheduler", help="an existing Dask scheduler (default: a LocalCluster)")
     sweep.add_argument("--workers", type=int, default=2, help="the LocalCluster's workers")
     sweep.add_argument("--quiet", action="store_true", help="no progress bar")
+    plant = sweep.add_argument_group(
+        "plant artefacts", "each loop read as a historian would (stictionvalve.dataset.plant; "
+        "native engine; labels from PV before the artefacts)")
+    plant.add_argument("--every", type=int, default=1,
+                       help="keep one sample in N (1-60 s sampling of the 1 s loop)")
+    plant.add_argument("--compression", type=float, default=0.0,
+                       help="dead-band compression, a share of the signal's standard deviation")
+    plant.add_argument("--quantum", type=float, default=0.0, help="PV rounded to this step")
+    plant.add_argument("--cascade", action="store_true",
+                       help="a set point that moves on every sample (a cascade secondary)")
+    plant.add_argument("--external", type=float, default=0.0,
+                       help="an outside oscillating load of this amplitude (%% of travel)")
+    plant.add_argument("--fault", choices=["dead", "frozen"], help="a sensor fault on PV")
     from .detection import command as detect_command
 
     detect_command.add_parser(commands)

@@ -41,7 +41,10 @@ LABEL_SCHEMA = pa.schema([
 
 @dataclass(frozen=True)
 class Settings:
-    """What a sweep is: the same settings and seed give the same bytes."""
+    """What a sweep is: the same settings and seed give the same bytes. The plant artefacts
+    (`plant.Artefacts`: every, compression, quantum, cascade, external, fault) are off by
+    default; with any of them on, each loop is read as a historian would (`plant.plant_record`,
+    native engine only) and `samples` counts the samples kept."""
 
     loops: int
     seed: int
@@ -49,6 +52,25 @@ class Settings:
     partition_size: int = 100
     engine: str = "native"
     fmu: str = ""
+    every: int = 1
+    compression: float = 0.0
+    quantum: float = 0.0
+    cascade: bool = False
+    external: float = 0.0  # amplitude, % of travel (the period is drawn per loop)
+    fault: str = ""
+
+    @property
+    def artefacts(self):
+        """The plant.Artefacts of the sweep, or None when every one is off."""
+        from .plant import Artefacts
+
+        if (self.every, self.compression, self.quantum, self.cascade, self.external,
+                self.fault) == (1, 0.0, 0.0, False, 0.0, ""):
+            return None
+        return Artefacts(every=self.every, compression=self.compression, quantum=self.quantum,
+                         cascade=self.cascade,
+                         external=(self.external, None) if self.external else None,
+                         fault=self.fault or None)
 
     @property
     def partitions(self):
@@ -69,9 +91,31 @@ def is_done(directory, partition):
         directory / "traces" / name(partition)).exists()
 
 
+def _plant_loop(settings, index, row):
+    """The loop read as a historian would (settings.artefacts): labels from PV before the
+    artefacts, the trace as recorded."""
+    from .plant import plant_record
+
+    record = plant_record(settings.seed, index, settings.samples, settings.artefacts)
+    row.update(record.spec.as_row())
+    cycle = labels.cycle(record.pv_true[labels.window(settings.samples)], record.ts)
+    trace = {"time": record.time, "sp": record.sp, "pv": record.pv, "op": record.op,
+             "mv": record.mv, "stuck": record.stuck}
+    return cycle, trace
+
+
 def simulate_loop(settings, index):
     """(labels row, trace columns or None) of loop `index`; a failure is a row, not a raise."""
     row = {"loop": index, "status": "ok", "reason": ""}
+    if settings.artefacts is not None:
+        try:
+            cycle, trace = _plant_loop(settings, index, row)
+        except Exception as e:  # noqa: BLE001 - recorded with its reason, the sweep goes on
+            row.update(status="failed", reason=f"{type(e).__name__}: {e}")
+            return row, None
+        row.update(oscillates=cycle.oscillates, period=cycle.period, amplitude=cycle.amplitude,
+                   regularity=cycle.regularity, correlation=cycle.correlation)
+        return row, trace
     try:
         spec, drive = draw(settings.seed, index, settings.samples)
         row.update(spec.as_row())
@@ -109,7 +153,8 @@ def run(settings, directory, partition):
             n = len(trace["pv"])
             columns["loop"].append(pa.array(np.full(n, index, dtype=np.int32)))
             columns["k"].append(pa.array(np.arange(n, dtype=np.int32)))
-            columns["time"].append(pa.array(np.arange(n) * TS))
+            columns["time"].append(pa.array(trace["time"] if "time" in trace
+                                            else np.arange(n) * TS))
             for column in ("sp", "pv", "op", "mv", "stuck"):
                 columns[column].append(pa.array(trace[column]))
     traces = pa.table({c: pa.chunked_array(parts, TRACE_SCHEMA.field(c).type)

@@ -15,8 +15,9 @@ is simulated at the sweep's 1 s by the Rust core, then read as a historian would
   the first half): a loop recorded in steady operation;
 - `cascade`: the set point is a secondary's, moving on every sample (an AR(1) walk of the
   primary's output, 2 % of the PV scale), instead of the sweep's few steps;
-- `external`: an oscillating load from outside the loop, (amplitude in % of travel, period in s),
-  added to the sweep's load at the process input: the case a detector must not call stiction;
+- `external`: an oscillating load from outside the loop, (amplitude in % of travel, period in s;
+  a period of None is drawn uniform in 12-120 samples of the record), added to the sweep's load
+  at the process input: the case a detector must not call stiction;
 - `fault`: `"dead"` (PV constant at a tiny value from the start, a failed transmitter) or
   `"frozen"` (PV holds its value from the middle of the record on).
 
@@ -58,6 +59,8 @@ class PlantRecord:
     ts: float
     spec: object  # the LoopSpec (S, J, process, ...)
     artefacts: Artefacts
+    mv: np.ndarray = None  # the valve's stem position, at the historian's sampling
+    stuck: np.ndarray = None
 
     @property
     def sticky(self):
@@ -91,6 +94,8 @@ def plant_record(seed, index, samples=751, artefacts=Artefacts(), stiction=None,
     load = drive.load
     if artefacts.external is not None:
         amplitude, period = artefacts.external
+        if period is None:
+            period = float(rng.uniform(12, 120)) * every * TS
         phase = float(rng.uniform(0, 2 * math.pi))
         load = load + amplitude * np.sin(2 * math.pi * np.arange(fine) * TS / period + phase)
     sp = drive.sp if artefacts.sp_steps else np.full(fine, spec.pv0)
@@ -100,10 +105,10 @@ def plant_record(seed, index, samples=751, artefacts=Artefacts(), stiction=None,
         sp = sp + walk - walk[0]
     pole, gain, offset = spec.difference_equation()
     kc, ki = (controller_gain * gain for gain in spec.controller())
-    op, pv, _, _ = simulate_loop(sp, load, drive.noise, model=spec.model, fs=spec.fs,
+    op, pv, mv, stuck = simulate_loop(sp, load, drive.noise, model=spec.model, fs=spec.fs,
                                  fd=spec.fd, pole=pole, gain=gain, offset=offset,
                                  delay=spec.dead_time, kc=kc, ki=ki, op0=spec.op0, y0=spec.pv0)
-    op, pv, sp = op[::every], pv[::every], sp[::every]
+    op, pv, sp, mv, stuck = op[::every], pv[::every], sp[::every], mv[::every], stuck[::every]
     pv_true = pv
     if artefacts.compression > 0:
         pv = dead_band(pv, artefacts.compression * np.std(pv))
@@ -119,7 +124,7 @@ def plant_record(seed, index, samples=751, artefacts=Artefacts(), stiction=None,
         raise ValueError(f"fault {artefacts.fault!r} is not a fault: 'dead' or 'frozen'")
     time = np.arange(samples) * TS * every
     return PlantRecord(time=time, op=op, pv=pv, sp=sp, pv_true=pv_true, ts=TS * every, spec=spec,
-                       artefacts=artefacts)
+                       artefacts=artefacts, mv=mv, stuck=stuck)
 
 
 def gain_margin(spec):

@@ -19,6 +19,7 @@ from .partition import Settings
 
 FORMAT = 1
 CONNECT_TIMEOUT = "10s"
+ARTEFACT_FIELDS = ("every", "compression", "quantum", "cascade", "external", "fault")
 
 
 @dataclass(frozen=True)
@@ -38,7 +39,12 @@ def _settings_file(directory, settings):
     path = directory / "sweep.json"
     from importlib.metadata import version
 
-    wanted = {"format": FORMAT, "package": version("stictionvalve"), **asdict(settings)}
+    # The artefacts at their defaults are left out, so a sweep without them writes (and
+    # resumes from) the sweep.json it always did.
+    defaults = Settings(loops=settings.loops, seed=settings.seed)
+    fields = {k: v for k, v in asdict(settings).items()
+              if k not in ARTEFACT_FIELDS or v != getattr(defaults, k)}
+    wanted = {"format": FORMAT, "package": version("stictionvalve"), **fields}
     if path.exists():
         found = json.loads(path.read_text())
         if found != wanted:
@@ -58,6 +64,19 @@ def _check(settings):
         raise ValueError(f"--partition-size {settings.partition_size} must be at least 1")
     if settings.engine not in ENGINES:
         raise ValueError(f"--engine {settings.engine!r} is not an engine: {', '.join(ENGINES)}")
+    if settings.seed < 0:
+        raise ValueError(f"--seed {settings.seed}: a seed is a whole number >= 0")
+    if settings.every < 1 or settings.every > 3600:
+        raise ValueError(f"--every {settings.every}: keep one sample in 1 to 3600")
+    for name in ("compression", "quantum", "external"):
+        value = getattr(settings, name)
+        if not (value >= 0 and value < float("inf")):
+            raise ValueError(f"--{name} {value}: must be a finite number >= 0")
+    if settings.fault not in ("", "dead", "frozen"):
+        raise ValueError(f"--fault {settings.fault!r}: 'dead' or 'frozen'")
+    if settings.artefacts is not None and settings.engine != "native":
+        raise ValueError("the plant artefacts (--every, --compression, --quantum, --cascade, "
+                         "--external, --fault) are simulated by the native engine only")
     if settings.engine == "fmu" and not Path(settings.fmu).is_file():
         raise ValueError(f"--fmu {settings.fmu!r}: the fmu engine needs the packaged FMU")
 
@@ -104,6 +123,8 @@ def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
     from dask.distributed import as_completed
 
     _check(settings)
+    if client is None and scheduler is None and workers < 1:
+        raise ValueError(f"--workers {workers}: a LocalCluster needs at least one worker")
     directory = Path(out).resolve()
     directory.mkdir(parents=True, exist_ok=True)
     _settings_file(directory, settings)

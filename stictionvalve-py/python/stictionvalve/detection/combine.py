@@ -5,7 +5,7 @@ writes `combined_model.py`; no real record was used to train or tune it).
 score = 1 / (1 + exp(-(b + sum_i w_i (x_i - m_i) / s_i))), with m_i and s_i the training
 records' mean and standard deviation of figure i; a figure the record cannot give (nan) counts
 as its mean, so adds nothing. The loop is called sticky when it oscillates (`oscillation`) and
-the score reaches STICTION_SCORE. Without a trained model (None) the score is the mean of the
+the score reaches STICTION_SCORE (0.4). Without a trained model (None) the score is the mean of the
 published methods' votes (curve fitting's SI, Horch's |phase| / (pi / 2), 1 - rho).
 """
 
@@ -13,7 +13,10 @@ import math
 
 from . import combined_model
 
-STICTION_SCORE = 0.5
+# Chosen on the detector benchmark's synthetic records (python/bench/detect_benchmark.py): at
+# 0.4, 89 % of the sticky records whose cycle spans 8 samples or more were called sticky and
+# 3.4 % of the stiction-free ones; at 0.5, 83 % and 3.0 %; at 0.3, 89 % and 4.3 %.
+STICTION_SCORE = 0.4
 INTEGRATING_MARGIN = 0.1
 
 

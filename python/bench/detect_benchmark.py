@@ -25,7 +25,7 @@ import time
 import numpy as np
 from stictionvalve.dataset.distribution import draw
 from stictionvalve.dataset.plant import Artefacts, gain_margin, plant_record
-from stictionvalve.detection import MIN_PERIOD_SAMPLES, detect, oscillation
+from stictionvalve.detection import MIN_PERIOD_SAMPLES, combine, detect, oscillation
 
 BENCH_SEED = 2026
 KINDS = (("sticky", 0.45), ("clean", 0.2), ("external", 0.2), ("tuning", 0.15))
@@ -212,7 +212,7 @@ def score_figure(cases, path):
                   and c.detection.cycle.get("oscillates") and math.isfinite(c.detection.score)]
         if values:
             ax.hist(values, bins=bins, alpha=0.55, color=colour, label=f"{kind} ({len(values)})")
-    ax.axvline(0.5, color="k", lw=1, ls="--")
+    ax.axvline(combine.STICTION_SCORE, color="k", lw=1, ls="--")
     ax.set_xlabel("combined score (records that pass the oscillation test)")
     ax.set_ylabel("records")
     ax.legend()

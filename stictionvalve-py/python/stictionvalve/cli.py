@@ -229,6 +229,16 @@ def main(argv=None):
     except (ValueError, FileNotFoundError, IsADirectoryError, PermissionError) as e:
         print(f"stictionvalve {args.command}: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # a read-only or full output folder, a vanished file
+        print(f"stictionvalve {args.command}: {e.strerror or e}: {e.filename or ''}",
+              file=sys.stderr)
+        return 2
+    except Exception as e:  # noqa: BLE001 - a bug still ends in one line, not a traceback
+        first = str(e).splitlines()[0] if str(e) else ""
+        print(f"stictionvalve {args.command}: failed ({type(e).__name__}: {first}); this is a "
+              "bug of stictionvalve, please report it with the command and the file",
+              file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -156,6 +156,8 @@ def sweep_command(args):
     print(f"{args.out}: {outcome.loops} loops in {outcome.partitions} partitions "
           f"({outcome.skipped} already written), {outcome.failed} failed, "
           f"{outcome.seconds:.1f} s")
+    for partition, reason in sorted(outcome.redone.items()):
+        print(f"partition {partition} was damaged ({reason}): redone", file=sys.stderr)
     for partition, reason in sorted(outcome.unwritten.items()):
         print(f"partition {partition} not written: {reason}", file=sys.stderr)
     if outcome.unwritten:

@@ -4,7 +4,8 @@ stopped.
 
 The output directory holds sweep.json (the settings: a second run with other settings is
 refused, not mixed in), traces/ and labels/ (one Parquet file a partition; pandas or pyarrow
-read either folder as one table). On a cluster the directory must be one every worker sees."""
+read either folder as one table), manifest.json (the finished partitions, checked on resume)
+and, while a run writes, .lock (`ledger`). On a cluster the directory must be one every worker sees."""
 
 from dataclasses import asdict, dataclass, field
 import json
@@ -13,6 +14,7 @@ import sys
 import time
 import uuid
 
+from . import ledger
 from . import partition as partitions
 from .engines import ENGINES
 from .partition import Settings
@@ -32,6 +34,8 @@ class Outcome:
     # Partitions whose task itself failed (a worker lost for good, a full disk): not written,
     # so the next run of the same sweep does them. {partition: reason}
     unwritten: dict = field(default_factory=dict)
+    # Partitions found damaged or half written, and redone by this run. {partition: reason}
+    redone: dict = field(default_factory=dict)
 
 
 def _settings_file(directory, settings):
@@ -119,18 +123,40 @@ def _client(scheduler, workers):
 
 
 def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
-    """Runs the sweep `settings` into the directory `out`: its Outcome."""
-    from dask.distributed import as_completed
-
+    """Runs the sweep `settings` into the directory `out`: its Outcome. The folder is locked
+    for the run (`ledger.Lock`); every partition already there is checked against the manifest
+    (or read back) and redone when it is not whole."""
     _check(settings)
     if client is None and scheduler is None and workers < 1:
         raise ValueError(f"--workers {workers}: a LocalCluster needs at least one worker")
     directory = Path(out).resolve()
-    directory.mkdir(parents=True, exist_ok=True)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ValueError(f"--out {out}: cannot make the folder ({e.strerror})") from None
+    with ledger.Lock(directory):
+        return _run_locked(settings, directory, scheduler, workers, progress, client)
+
+
+def _run_locked(settings, directory, scheduler, workers, progress, client):
+    from dask.distributed import as_completed
+
     _settings_file(directory, settings)
     for stale in directory.glob("*/.part-*.tmp"):  # left by a run that was killed mid-write
         stale.unlink()
-    todo = [p for p in range(settings.partitions) if not partitions.is_done(directory, p)]
+    entries = ledger.load(directory)
+    todo, redone = [], {}
+    for p in range(settings.partitions):
+        entry, reason = ledger.check(directory, settings, p, partitions.name(p), entries)
+        if entry is not None:
+            entries[p] = entry
+            continue
+        entries.pop(p, None)
+        if reason:
+            redone[p] = reason
+            ledger.remove(directory, partitions.name(p))
+        todo.append(p)
+    ledger.save(directory, entries)
     skipped = settings.partitions - len(todo)
     started = time.perf_counter()
     owned = None
@@ -145,12 +171,20 @@ def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
                    for p in todo]
         unwritten = {}
         for future in as_completed(futures):
+            partition = int(future.key.rsplit("-", 1)[1])
             try:
                 bar.update(future.result())
             except Exception as e:  # noqa: BLE001 - one partition lost is not the sweep lost
-                partition = int(future.key.rsplit("-", 1)[1])
                 unwritten[partition] = f"{type(e).__name__}: {e}"
                 bar.update({"loops": 0, "failed": 0})
+                continue
+            entry, reason = ledger.check(directory, settings, partition,
+                                         partitions.name(partition), {})
+            if entry is None:
+                unwritten[partition] = f"written but not whole: {reason}"
+                continue
+            entries[partition] = entry
+            ledger.save(directory, entries)
     finally:
         if owned:
             owned[0].close()
@@ -165,7 +199,7 @@ def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
         loops = len(labels)
         failed = sum(1 for s in labels.to_pylist() if s != "ok")
     return Outcome(partitions=settings.partitions, skipped=skipped, loops=loops, failed=failed,
-                   seconds=time.perf_counter() - started, unwritten=unwritten)
+                   seconds=time.perf_counter() - started, unwritten=unwritten, redone=redone)
 
 
 def read(out):

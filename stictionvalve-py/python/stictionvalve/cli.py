@@ -148,7 +148,7 @@ def sweep_command(args):
                         cascade=args.cascade, external=args.external, fault=args.fault or "")
     try:
         outcome = run(settings, args.out, scheduler=args.scheduler, workers=args.workers,
-                      progress=not args.quiet)
+                      progress=not args.quiet, verbose=args.verbose)
     except KeyboardInterrupt:
         print(f"\nstictionvalve sweep: interrupted; the partitions written stay in {args.out}, "
               "and the same command again goes on from them", file=sys.stderr)
@@ -207,6 +207,8 @@ def main(argv=None):
     sweep.add_argument("--scheduler", help="an existing Dask scheduler (default: a LocalCluster)")
     sweep.add_argument("--workers", type=int, default=2, help="the LocalCluster's workers")
     sweep.add_argument("--quiet", action="store_true", help="no progress bar")
+    sweep.add_argument("--verbose", action="store_true",
+                       help="show Dask's own log lines (kept out of the terminal by default)")
     plant = sweep.add_argument_group(
         "plant artefacts", "each loop read as a historian would (stictionvalve.dataset.plant; "
         "native engine; labels from PV before the artefacts)")

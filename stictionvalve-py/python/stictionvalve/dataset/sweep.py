@@ -9,7 +9,9 @@ and, while a run writes, .lock (`ledger`). On a cluster the directory must be on
 
 from dataclasses import asdict, dataclass, field
 import json
+import logging
 from pathlib import Path
+import socket
 import sys
 import time
 import uuid
@@ -21,6 +23,7 @@ from .partition import Settings
 
 FORMAT = 1
 CONNECT_TIMEOUT = "10s"
+PROBE_SECONDS = 5.0
 ARTEFACT_FIELDS = ("every", "compression", "quantum", "cascade", "external", "fault")
 
 
@@ -109,23 +112,62 @@ class Progress:
         sys.stderr.flush()
 
 
-def _client(scheduler, workers):
+def _probe(scheduler):
+    """Refuses, within seconds, a TCP address where no Dask scheduler answers: a scheduler
+    sends its handshake as soon as a connection opens (a frame count, then its lengths, as
+    little-endian 64-bit integers), where an HTTP server waits silently for a request (and
+    Dask's client would wait with it) and other servers send text (whose bytes, read as a
+    length, asked Dask for exabytes)."""
+    address = scheduler if "://" in scheduler else f"tcp://{scheduler}"
+    scheme, _, rest = address.partition("://")
+    if scheme != "tcp":
+        return
+    host, _, port = rest.rpartition(":")
+    try:
+        with socket.create_connection((host.strip("[]"), int(port)), timeout=PROBE_SECONDS) as s:
+            s.settimeout(PROBE_SECONDS)
+            head = b""
+            while len(head) < 8:
+                part = s.recv(8 - len(head))
+                if not part:
+                    break
+                head += part
+    except socket.timeout:
+        raise ValueError(f"--scheduler {scheduler}: something answers there but says nothing "
+                         f"in {PROBE_SECONDS:g} s: not a Dask scheduler") from None
+    except (OSError, ValueError) as e:
+        raise ValueError(f"--scheduler {scheduler}: no scheduler answers there ({e})") from None
+    if len(head) < 8 or int.from_bytes(head, "little") > 1 << 20:
+        raise ValueError(f"--scheduler {scheduler}: what answers there does not speak Dask's "
+                         f"protocol (it began with {head[:8]!r})")
+
+
+def _client(scheduler, workers, verbose=False):
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
+        _probe(scheduler)
         try:
             return Client(scheduler, timeout=CONNECT_TIMEOUT), None
         except (OSError, TimeoutError) as e:
             raise ValueError(f"--scheduler {scheduler}: no scheduler answers there ({e})") from e
+        except Exception as e:  # noqa: BLE001 - e.g. MemoryError: a length read from HTTP
+            raise ValueError(f"--scheduler {scheduler}: what answers there does not speak "
+                             f"Dask's protocol ({type(e).__name__})") from None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=":0", silence_logs=40)
+                           dashboard_address=":0",
+                           silence_logs=logging.WARNING if verbose else logging.CRITICAL)
     return Client(cluster), cluster
 
 
-def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
+def run(settings, out, scheduler=None, workers=2, progress=True, client=None, verbose=False):
     """Runs the sweep `settings` into the directory `out`: its Outcome. The folder is locked
     for the run (`ledger.Lock`); every partition already there is checked against the manifest
-    (or read back) and redone when it is not whole."""
+    (or read back) and redone when it is not whole. Dask's own log lines (a worker's "Compute
+    Failed" for each lost task, "Couldn't gather keys" on Ctrl-C) are kept out of the terminal
+    unless `verbose`: what failed is in the Outcome."""
+    if not verbose:
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
     _check(settings)
     if client is None and scheduler is None and workers < 1:
         raise ValueError(f"--workers {workers}: a LocalCluster needs at least one worker")
@@ -135,10 +177,10 @@ def run(settings, out, scheduler=None, workers=2, progress=True, client=None):
     except OSError as e:
         raise ValueError(f"--out {out}: cannot make the folder ({e.strerror})") from None
     with ledger.Lock(directory):
-        return _run_locked(settings, directory, scheduler, workers, progress, client)
+        return _run_locked(settings, directory, scheduler, workers, progress, client, verbose)
 
 
-def _run_locked(settings, directory, scheduler, workers, progress, client):
+def _run_locked(settings, directory, scheduler, workers, progress, client, verbose):
     from dask.distributed import as_completed
 
     _settings_file(directory, settings)
@@ -161,7 +203,7 @@ def _run_locked(settings, directory, scheduler, workers, progress, client):
     started = time.perf_counter()
     owned = None
     if client is None:
-        client, cluster = _client(scheduler, workers)
+        client, cluster = _client(scheduler, workers, verbose)
         owned = (client, cluster)
     bar = Progress(len(todo), progress)
     try:
@@ -192,7 +234,7 @@ def _run_locked(settings, directory, scheduler, workers, progress, client):
                 owned[1].close()
     failed = 0
     loops = 0
-    if todo or skipped:
+    if any((directory / "labels").glob("part-*.parquet")):  # none when every task was lost
         import pyarrow.parquet as pq
 
         labels = pq.read_table(directory / "labels", columns=["status"]).column("status")

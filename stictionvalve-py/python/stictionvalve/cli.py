@@ -14,10 +14,9 @@ import sys
 from pathlib import Path
 
 
-def read_record(path, op_column, other_column):
-    from .table import numeric_column, read_table
+def read_record(table, path, op_column, other_column):
+    from .table import numeric_column
 
-    table = read_table(path)
     return (numeric_column(table, path, op_column, "OP"),
             numeric_column(table, path, other_column, other_column))
 
@@ -63,25 +62,25 @@ def draw_map(fit, plot):
 LONG_RECORD = 20_000
 
 
-def _thinned(values, every, name):
+def _thinned(args, *columns):
+    """The columns with one sample in --every kept; a long record is said up front."""
+    every, samples = args.every, len(columns[0])
     if every < 1:
         raise ValueError(f"--every {every} must be at least 1")
-    if len(values) > LONG_RECORD * every:
-        print(f"stictionvalve fit: {name} has {len(values)} samples; the fit takes about "
-              f"{len(values) / 2000:.0f} s or more. --every N keeps one sample in N",
+    if samples > LONG_RECORD * every:
+        print(f"stictionvalve fit: {args.file} has {samples} samples; the fit takes about "
+              f"{samples / 2000:.0f} s or more. --every N keeps one sample in N",
               file=sys.stderr)
-    return values[::every]
+    return [column[::every] for column in columns]
 
 
-def _sample_period(args):
+def _sample_period(args, table):
     """The PV record's sample period: --ts, or the step of the --time column."""
     if args.time:
-        from .detection.record import regular_grid
-        from .table import read_table, time_column
+        from .detection.record import regular_grid, seconds_of
+        from .table import time_column
 
-        stamps = time_column(read_table(args.file), args.file, args.time)
-        seconds = (stamps - stamps[0]).astype("timedelta64[ns]").astype(float) / 1e9 if (
-            stamps.dtype.kind == "M") else stamps
+        seconds = seconds_of(time_column(table, args.file, args.time))
         quality = []
         ts, _ = regular_grid(seconds, [], quality)
         if quality:
@@ -95,14 +94,15 @@ def _sample_period(args):
 
 def fit_command(args):
     from . import MODELS, compare_models, fit_loop, fit_valve
+    from .table import read_table
 
+    table = read_table(args.file)
     if args.pv:
         if args.model == "all":
             raise ValueError("--model all compares the valve models on an OP-MV record (--mv); "
                              "with --pv give one model")
-        ts = _sample_period(args) * args.every
-        op, pv = read_record(args.file, args.op, args.pv)
-        op, pv = _thinned(op, args.every, args.file), pv[::args.every]
+        ts = _sample_period(args, table) * args.every
+        op, pv = _thinned(args, *read_record(table, args.file, args.op, args.pv))
         model = args.model
         fit = fit_loop(op, pv, ts, model=model)
         print(f"{model}: S = {fit.S:.4f} %, J = {fit.J:.4f} % (fs = {fit.fs:.4f} %, fd = "
@@ -114,8 +114,7 @@ def fit_command(args):
             print("the loop shows no clear stick-slip: S and J are not well determined")
         draw_map(fit, args.plot or Path(args.file).with_suffix(".loss.png"))
         return
-    op, mv = read_record(args.file, args.op, args.mv)
-    op, mv = _thinned(op, args.every, args.file), mv[::args.every]
+    op, mv = _thinned(args, *read_record(table, args.file, args.op, args.mv))
     if args.model == "all":
         comparison = compare_models(op, mv)
         for model in MODELS:
@@ -139,7 +138,12 @@ FAILED_SHARE = 0.05
 
 
 def sweep_command(args):
+    import logging
+
     from .dataset import Settings, run
+
+    if not args.verbose:  # this process's Dask lines ("Couldn't gather keys" on Ctrl-C)
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
 
     settings = Settings(loops=args.loops, seed=args.seed, samples=args.samples,
                         partition_size=args.partition_size, engine=args.engine,

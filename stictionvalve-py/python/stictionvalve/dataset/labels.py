@@ -41,31 +41,46 @@ def autocorrelation(x):
     return acf / acf[0] if acf[0] > 0 else np.zeros(n)
 
 
-def zero_crossings(acf):
-    """The lags (linearly interpolated) where acf changes sign, in the first half of the lags
-    (the far lags average too few products to be read)."""
-    half = acf[: len(acf) // 2]
-    sign = np.signbit(half)
+def zero_crossings(acf, lag_share=0.5):
+    """The lags (linearly interpolated) where acf changes sign, in the first `lag_share` of the
+    lags (the far lags average too few products to be read)."""
+    head = acf[: int(lag_share * len(acf))]
+    sign = np.signbit(head)
     at = np.flatnonzero(sign[1:] != sign[:-1])
-    return at + half[at] / (half[at] - half[at + 1])
+    return at + head[at] / (head[at] - head[at + 1])
+
+
+def period_estimate(x, lag_share=0.5, min_periods=MIN_PERIODS):
+    """(acf, period in samples, regularity r, correlation one period on) of the signal x, or
+    None with fewer than `min_periods` period estimates: the test's figures, before its
+    thresholds. `detect` reads short records with more of the lags and fewer periods."""
+    x = np.asarray(x, dtype=float)
+    if len(x) < 8 or np.ptp(x) == 0:
+        return None
+    acf = autocorrelation(x)
+    crossings = zero_crossings(acf, lag_share)
+    periods = crossings[2:] - crossings[:-2]
+    if len(periods) < min_periods:
+        return None
+    spread = float(np.std(periods))
+    regularity = math.inf if spread == 0 else float(np.mean(periods)) / (3 * spread)
+    period = float(np.mean(periods))
+    correlation = float(np.max(acf[max(1, int(0.7 * period)): int(1.3 * period) + 1]))
+    return acf, period, regularity, correlation
+
+
+def oscillates(regularity, correlation):
+    return regularity > REGULARITY and correlation >= PERIOD_CORRELATION
 
 
 def cycle(pv, ts):
     """The Cycle of the record `pv` sampled every `ts` (the caller passes the window)."""
     pv = np.asarray(pv, dtype=float)
-    nothing = Cycle(False, math.nan, math.nan, math.nan, math.nan)
-    if len(pv) < 8 or np.ptp(pv) == 0:
-        return nothing
-    acf = autocorrelation(pv)
-    crossings = zero_crossings(acf)
-    periods = crossings[2:] - crossings[:-2]
-    if len(periods) < MIN_PERIODS:
-        return nothing
-    spread = float(np.std(periods))
-    regularity = math.inf if spread == 0 else float(np.mean(periods)) / (3 * spread)
-    period = float(np.mean(periods))
-    correlation = float(np.max(acf[max(1, int(0.7 * period)): int(1.3 * period) + 1]))
-    if regularity <= REGULARITY or correlation < PERIOD_CORRELATION:
+    found = period_estimate(pv)
+    if found is None:
+        return Cycle(False, math.nan, math.nan, math.nan, math.nan)
+    _, period, regularity, correlation = found
+    if not oscillates(regularity, correlation):
         return Cycle(False, math.nan, math.nan, regularity, correlation)
     width = max(1, int(round(period / 10)))
     smooth = np.convolve(pv, np.full(width, 1.0 / width), mode="valid")

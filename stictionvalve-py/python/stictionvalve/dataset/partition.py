@@ -7,7 +7,7 @@ partition is either whole or absent: a worker killed mid-write leaves no partiti
 twice writes the same bytes twice. A loop that fails is a labels row with status "failed" and
 its reason, and no trace rows."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 import math
 import os
 from pathlib import Path
@@ -39,6 +39,9 @@ LABEL_SCHEMA = pa.schema([
 ])
 
 
+ARTEFACT_FIELDS = ("every", "compression", "quantum", "cascade", "external", "fault")
+
+
 @dataclass(frozen=True)
 class Settings:
     """What a sweep is: the same settings and seed give the same bytes. The plant artefacts
@@ -59,13 +62,17 @@ class Settings:
     external: float = 0.0  # amplitude, % of travel (the period is drawn per loop)
     fault: str = ""
 
+    def artefacts_set(self):
+        """{name: value} of the plant artefacts that differ from their defaults."""
+        return {f.name: getattr(self, f.name) for f in fields(self)
+                if f.name in ARTEFACT_FIELDS and getattr(self, f.name) != f.default}
+
     @property
     def artefacts(self):
         """The plant.Artefacts of the sweep, or None when every one is off."""
         from .plant import Artefacts
 
-        if (self.every, self.compression, self.quantum, self.cascade, self.external,
-                self.fault) == (1, 0.0, 0.0, False, 0.0, ""):
+        if not self.artefacts_set():
             return None
         return Artefacts(every=self.every, compression=self.compression, quantum=self.quantum,
                          cascade=self.cascade,
@@ -92,8 +99,8 @@ def is_done(directory, partition):
 
 
 def _plant_loop(settings, index, row):
-    """The loop read as a historian would (settings.artefacts): labels from PV before the
-    artefacts, the trace as recorded."""
+    """(cycle, trace) of the loop read as a historian would (settings.artefacts): labels from
+    PV before the artefacts, the trace as recorded."""
     from .plant import plant_record
 
     record = plant_record(settings.seed, index, settings.samples, settings.artefacts)
@@ -104,29 +111,27 @@ def _plant_loop(settings, index, row):
     return cycle, trace
 
 
+def _sweep_loop(settings, index, row):
+    """(cycle, trace) of the loop as the engine simulates it, every sample at Ts."""
+    spec, drive = draw(settings.seed, index, settings.samples)
+    row.update(spec.as_row())
+    trace = engines.simulate(settings.engine, spec, drive, settings.fmu or None)
+    cycle = labels.cycle(trace["pv"][labels.window(settings.samples)], TS)
+    trace["sp"] = drive.sp
+    return cycle, trace
+
+
 def simulate_loop(settings, index):
     """(labels row, trace columns or None) of loop `index`; a failure is a row, not a raise."""
     row = {"loop": index, "status": "ok", "reason": ""}
-    if settings.artefacts is not None:
-        try:
-            cycle, trace = _plant_loop(settings, index, row)
-        except Exception as e:  # noqa: BLE001 - recorded with its reason, the sweep goes on
-            row.update(status="failed", reason=f"{type(e).__name__}: {e}")
-            return row, None
-        row.update(oscillates=cycle.oscillates, period=cycle.period, amplitude=cycle.amplitude,
-                   regularity=cycle.regularity, correlation=cycle.correlation)
-        return row, trace
+    loop = _sweep_loop if settings.artefacts is None else _plant_loop
     try:
-        spec, drive = draw(settings.seed, index, settings.samples)
-        row.update(spec.as_row())
-        trace = engines.simulate(settings.engine, spec, drive, settings.fmu or None)
-        cycle = labels.cycle(trace["pv"][labels.window(settings.samples)], TS)
+        cycle, trace = loop(settings, index, row)
     except Exception as e:  # noqa: BLE001 - recorded with its reason, the sweep goes on
         row.update(status="failed", reason=f"{type(e).__name__}: {e}")
         return row, None
     row.update(oscillates=cycle.oscillates, period=cycle.period, amplitude=cycle.amplitude,
                regularity=cycle.regularity, correlation=cycle.correlation)
-    trace["sp"] = drive.sp
     return row, trace
 
 

@@ -33,7 +33,7 @@ import math
 import numpy as np
 
 from .._native import simulate_loop
-from .distribution import TS, draw, generator
+from .distribution import TS, draw
 
 
 @dataclass(frozen=True)
@@ -156,4 +156,4 @@ def dead_band(values, band):
     return out
 
 
-__all__ = ["Artefacts", "PlantRecord", "dead_band", "gain_margin", "generator", "plant_record"]
+__all__ = ["Artefacts", "PlantRecord", "dead_band", "gain_margin", "plant_record"]

@@ -19,12 +19,11 @@ import uuid
 from . import ledger
 from . import partition as partitions
 from .engines import ENGINES
-from .partition import Settings
+from .partition import ARTEFACT_FIELDS, Settings
 
 FORMAT = 1
 CONNECT_TIMEOUT = "10s"
 PROBE_SECONDS = 5.0
-ARTEFACT_FIELDS = ("every", "compression", "quantum", "cascade", "external", "fault")
 
 
 @dataclass(frozen=True)
@@ -48,10 +47,9 @@ def _settings_file(directory, settings):
 
     # The artefacts at their defaults are left out, so a sweep without them writes (and
     # resumes from) the sweep.json it always did.
-    defaults = Settings(loops=settings.loops, seed=settings.seed)
-    fields = {k: v for k, v in asdict(settings).items()
-              if k not in ARTEFACT_FIELDS or v != getattr(defaults, k)}
-    wanted = {"format": FORMAT, "package": version("stictionvalve"), **fields}
+    written = {k: v for k, v in asdict(settings).items() if k not in ARTEFACT_FIELDS}
+    wanted = {"format": FORMAT, "package": version("stictionvalve"), **written,
+              **settings.artefacts_set()}
     if path.exists():
         found = json.loads(path.read_text())
         if found != wanted:
@@ -163,11 +161,9 @@ def _client(scheduler, workers, verbose=False):
 def run(settings, out, scheduler=None, workers=2, progress=True, client=None, verbose=False):
     """Runs the sweep `settings` into the directory `out`: its Outcome. The folder is locked
     for the run (`ledger.Lock`); every partition already there is checked against the manifest
-    (or read back) and redone when it is not whole. Dask's own log lines (a worker's "Compute
-    Failed" for each lost task, "Couldn't gather keys" on Ctrl-C) are kept out of the terminal
-    unless `verbose`: what failed is in the Outcome."""
-    if not verbose:
-        logging.getLogger("distributed").setLevel(logging.CRITICAL)
+    (or read back) and redone when it is not whole. The LocalCluster's workers log only
+    critical messages unless `verbose` (a worker's "Compute Failed" for each lost task): what
+    failed is in the Outcome."""
     _check(settings)
     if client is None and scheduler is None and workers < 1:
         raise ValueError(f"--workers {workers}: a LocalCluster needs at least one worker")

@@ -26,6 +26,8 @@ PROCESSES = ("self-regulating", "integrating")
 # A cycle shorter than this many samples has no shape to read (a triangle and a sine of 4
 # samples are the same 4 points).
 MIN_PERIOD_SAMPLES = 8
+# How much more triangular PV must be than OP to be reported as an integrating loop's.
+INTEGRATING_MARGIN = 0.1
 
 
 @dataclass(frozen=True)
@@ -81,7 +83,7 @@ def _reads_as_integrating(si_op, si_pv):
     hints at the process (He et al. 2007 fit OP or PV for this reason)."""
     if math.isnan(si_op) or math.isnan(si_pv):
         return False
-    return si_pv > si_op + combine.INTEGRATING_MARGIN
+    return si_pv > si_op + INTEGRATING_MARGIN
 
 
 def methods_on(figures, cycle, process):

@@ -24,7 +24,6 @@ import numpy as np
 
 NFFT = 32
 PERIOD_SAMPLES = 10  # the cycle's period after decimation
-NGI_THRESHOLD = 0.0
 NLI_THRESHOLD = 0.1
 CHI2_2_95 = 5.991464547107979
 REFERENCE = "Choudhury, Shah, Thornhill, Automatica 40 (2004) 1719-1728"

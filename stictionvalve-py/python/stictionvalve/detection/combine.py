@@ -5,8 +5,7 @@ writes `combined_model.py`; no real record was used to train or tune it).
 score = 1 / (1 + exp(-(b + sum_i w_i (x_i - m_i) / s_i))), with m_i and s_i the training
 records' mean and standard deviation of figure i; a figure the record cannot give (nan) counts
 as its mean, so adds nothing. The loop is called sticky when it oscillates (`oscillation`) and
-the score reaches STICTION_SCORE (0.4). Without a trained model (None) the score is the mean of the
-published methods' votes (curve fitting's SI, Horch's |phase| / (pi / 2), 1 - rho).
+the score reaches STICTION_SCORE (0.4).
 """
 
 import math
@@ -17,23 +16,13 @@ from . import combined_model
 # 0.4, 89 % of the sticky records whose cycle spans 8 samples or more were called sticky and
 # 3.4 % of the stiction-free ones; at 0.5, 83 % and 3.0 %; at 0.3, 89 % and 4.3 %.
 STICTION_SCORE = 0.4
-INTEGRATING_MARGIN = 0.1
 
 
-def _fallback(figures):
-    votes = [figures.get("si_op"), (figures.get("ccf_phase") or math.nan) / (math.pi / 2),
-             1 - (figures.get("rho_1") if figures.get("rho_1") is not None else math.nan)]
-    votes = [v for v in votes if v is not None and math.isfinite(v)]
-    return sum(votes) / len(votes) if votes else math.nan
-
-
-def score(figures, model=None):
+def score(figures):
     """The score in [0, 1] of a cycle's figures, nan without figures."""
-    model = model or combined_model.MODEL
     if not figures:
         return math.nan
-    if model is None:
-        return _fallback(figures)
+    model = combined_model.MODEL
     z = model["intercept"]
     for name, (mean, spread, weight) in model["weights"].items():
         value = figures.get(name, math.nan)

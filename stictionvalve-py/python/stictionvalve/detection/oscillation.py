@@ -14,13 +14,12 @@ import math
 
 import numpy as np
 
-from ..dataset.labels import autocorrelation
+from ..dataset.labels import PERIOD_CORRELATION, REGULARITY, oscillates, period_estimate
 
 WINDOW = 1500
 REFERENCE = "Thornhill, Huang, Zhang, J. Process Control 13 (2003) 91-100"
 MIN_PERIODS = 3
-REGULARITY = 1.0
-PERIOD_CORRELATION = 0.3
+LAG_SHARE = 2 / 3
 
 
 @dataclass(frozen=True)
@@ -40,25 +39,14 @@ def detrended(values):
 
 
 def _read(y, start, stop):
-    values = detrended(y[start:stop])
-    if len(values) < 8 or np.ptp(values) == 0:
+    found = period_estimate(detrended(y[start:stop]), LAG_SHARE, MIN_PERIODS)
+    if found is None:
         return Oscillation(False, start, stop, math.nan, math.nan, math.nan)
-    acf = autocorrelation(values)
-    head = acf[: 2 * len(acf) // 3]
-    sign = np.signbit(head)
-    at = np.flatnonzero(sign[1:] != sign[:-1])
-    crossings = at + head[at] / (head[at] - head[at + 1])
-    periods = crossings[2:] - crossings[:-2]
-    if len(periods) < MIN_PERIODS:
-        return Oscillation(False, start, stop, math.nan, math.nan, math.nan)
-    spread = float(np.std(periods))
-    period = float(np.mean(periods))
-    regularity = math.inf if spread == 0 else period / (3 * spread)
-    correlation = float(np.max(acf[max(1, int(0.7 * period)): int(1.3 * period) + 1]))
-    oscillates = regularity > REGULARITY and correlation >= PERIOD_CORRELATION
+    _, period, regularity, correlation = found
     # The period is kept for a cycle that misses the test: a sticky loop under a strong load
     # cycles irregularly, and the methods still read its shape.
-    return Oscillation(oscillates, start, stop, period, regularity, correlation)
+    return Oscillation(oscillates(regularity, correlation), start, stop, period, regularity,
+                       correlation)
 
 
 def find(y):

@@ -57,7 +57,8 @@ def _array(values, name):
     return array
 
 
-def _seconds(time):
+def seconds_of(time):
+    """Time stamps (datetime64) as seconds from the first; numbers as they are (seconds)."""
     time = np.asarray(time)
     if np.issubdtype(time.dtype, np.datetime64):
         return (time - time[0]).astype("timedelta64[ns]").astype(np.float64) / 1e9
@@ -174,7 +175,7 @@ def prepare(op, pv, ts=None, *, time=None, sp=None, op_range=None, gaps="interpo
                                  "has one length")
     quality = []
     if time is not None:
-        seconds = _seconds(time)
+        seconds = seconds_of(time)
         if len(seconds) != len(op):
             raise UnusableRecord(f"time has {len(seconds)} rows and op {len(op)}")
         given = ts

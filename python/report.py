@@ -2,7 +2,7 @@
 CSV traces, time plots and OP-MV phase plots (PNG), and the pass table (index.html, report.md).
 
 A case passes when MV stays within 0.5 % of travel of the physically expected trace
-(SPEC section 3, isa.reference.physical) at every sample.
+(SPEC section 3, isa.stem_force.revised) at every sample.
 """
 
 import csv
@@ -24,7 +24,7 @@ import detect_benchmark  # noqa: E402
 import detect_example  # noqa: E402
 import dataset_report  # noqa: E402
 import fit_report  # noqa: E402
-from isa import platforms, reference, suite  # noqa: E402
+from isa import platforms, stem_force, suite  # noqa: E402
 from isa.simulate import FMU, FMU3, ROOT, after_events, run, run_me, sampled_inputs  # noqa: E402
 
 OUT = ROOT / "target" / "report"
@@ -58,7 +58,7 @@ def simulate_all(fmu=FMU, model_exchange=False):
         valves = [suite.REVERSAL_VALVE] if test == "reversal" else suite.VALVES
         for valve in valves:
             inputs = op if model_exchange else sampled_inputs(op)
-            physical = np.array(reference.physical(inputs, valve.fs, valve.fd))
+            physical = np.array(stem_force.revised(inputs, valve.fs, valve.fd)[0])
             for model in suite.MODELS:
                 if model_exchange:
                     result = run_me(t, op, valve, model, ts=suite.STEP, fmu=fmu)

@@ -1,7 +1,8 @@
 """Plain-Python transcriptions of the models in SPEC section 2, written apart from the Rust code.
 
-Each function maps an OP sequence (one sample per communication step) to the MV after each
-sample; element 0 is the rest position after initialisation, MV = clamp(OP[0]).
+Each `*_trace` function maps an OP sequence (one sample per communication step) to the MV and
+the stuck flag after each sample; element 0 is the rest position after initialisation,
+MV = clamp(OP[0]), stuck. `revised`, `two_layer`, ... give the MV alone.
 """
 
 
@@ -20,6 +21,10 @@ class RevisedValve:
         self.fs, self.fd = fs, fd
         self.u_prev = clamp(op0)
         self.x, self.cum_u, self.d_prev, self.slipping = self.u_prev, 0.0, 0, False
+
+    @property
+    def stuck(self):
+        return not self.slipping
 
     def sample(self, op):
         u = clamp(op)
@@ -41,15 +46,19 @@ class RevisedValve:
         return self.x
 
 
-def revised(ops, fs, fd):
+def revised_trace(ops, fs, fd):
     valve = RevisedValve(ops[0], fs, fd)
-    return [valve.x] + [valve.sample(op) for op in ops[1:]]
+    mv, stuck = [valve.x], [valve.stuck]
+    for op in ops[1:]:
+        mv.append(valve.sample(op))
+        stuck.append(valve.stuck)
+    return mv, stuck
 
 
-def two_layer(ops, fs, fd):
+def two_layer_trace(ops, fs, fd):
     u_prev = clamp(ops[0])
     x, cum_u, slipping = u_prev, 0.0, False
-    out = [x]
+    out, stuck = [x], [True]
     for op in ops[1:]:
         u = clamp(op)
         cum_u += u - u_prev
@@ -68,13 +77,14 @@ def two_layer(ops, fs, fd):
         x = clamp(x)
         u_prev = u
         out.append(x)
-    return out
+        stuck.append(not slipping)
+    return out, stuck
 
 
-def he(ops, fs, fd):
+def he_trace(ops, fs, fd):
     u_prev = ops[0]
     x, u_r = clamp(ops[0]), 0.0
-    out = [x]
+    out, stuck = [x], [True]
     for u in ops[1:]:
         cum = u_r + (u - u_prev)
         if abs(cum) > fs:
@@ -84,14 +94,15 @@ def he(ops, fs, fd):
             u_r = cum
         u_prev = u
         out.append(x)
-    return out
+        stuck.append(abs(cum) <= fs)
+    return out, stuck
 
 
-def kano(ops, fs, fd):
+def kano_trace(ops, fs, fd):
     s_band, j_band = fs + fd, fs - fd
     u_prev = clamp(ops[0])
     x, us, d, du_old, stp = u_prev, u_prev, 0, 0.0, True
-    out = [x]
+    out, stuck = [x], [True]
     for op in ops[1:]:
         u = clamp(op)
         du = u - u_prev
@@ -110,14 +121,16 @@ def kano(ops, fs, fd):
         x = clamp(x)
         du_old, u_prev = du, u
         out.append(x)
-    return out
+        stuck.append(stp)
+    return out, stuck
 
 
-def choudhury(ops, fs, fd):
+def choudhury_trace(ops, fs, fd):
     j_band = fs - fd
     u_prev = clamp(ops[0])
     x, x_ss, v_old, stuck = u_prev, u_prev, 0, False
-    out = [x]
+    # The published flag starts false; at rest before the first sample the FMU reports stuck.
+    out, reported = [x], [True]
     for op in ops[1:]:
         u = clamp(op)
         v = sgn(u - u_prev)
@@ -143,42 +156,33 @@ def choudhury(ops, fs, fd):
         x = clamp(x)
         v_old, u_prev = v, u
         out.append(x)
-    return out
+        reported.append(stuck)
+    return out, reported
+
+
+def _mv_only(trace):
+    def mv(ops, fs, fd):
+        return trace(ops, fs, fd)[0]
+    mv.__name__ = trace.__name__.removesuffix("_trace")
+    mv.__doc__ = f"The MV of {trace.__name__}."
+    return mv
+
+
+revised, two_layer, he, kano, choudhury = (
+    _mv_only(t) for t in (revised_trace, two_layer_trace, he_trace, kano_trace, choudhury_trace))
 
 
 # The one table of models on the Python side: the FMU's `model` code, the model's name, and its
-# transcription above. Everything else (suite.MODELS, the report, the tests) is derived from it.
+# transcription above (MV and stuck). Everything else (suite.MODELS, the report, the tests) is
+# derived from it.
 TABLE = (
-    (1, "revised", revised),
-    (2, "twoLayer", two_layer),
-    (3, "he", he),
-    (4, "kano", kano),
-    (5, "choudhury", choudhury),
+    (1, "revised", revised_trace),
+    (2, "twoLayer", two_layer_trace),
+    (3, "he", he_trace),
+    (4, "kano", kano_trace),
+    (5, "choudhury", choudhury_trace),
 )
-MODELS = {code: model for code, _, model in TABLE}
+TRACES = {code: trace for code, _, trace in TABLE}
+MODELS = {code: _mv_only(trace) for code, _, trace in TABLE}
 NAMES = {code: name for code, name, _ in TABLE}
 
-
-def physical(ops, fs, fd):
-    """What a real sticky valve does (SPEC section 3), in terms of the force on the stem.
-
-    The stem sits still until the command is more than fs away from it, then jumps and moves
-    fd behind the command for as long as the command keeps moving the same way.
-    """
-    u_prev = clamp(ops[0])
-    x, moving = u_prev, 0
-    out = [x]
-    for op in ops[1:]:
-        u = clamp(op)
-        pushed = u - x
-        if moving and sgn(u - u_prev) == moving:
-            x = u - moving * fd
-        elif abs(pushed) > fs:
-            moving = sgn(pushed)
-            x = u - moving * fd
-        else:
-            moving = 0
-        x = clamp(x)
-        u_prev = u
-        out.append(x)
-    return out

@@ -1,10 +1,11 @@
 """All five models on the 15 ISA cases and the Fig. 5 reversal (80 traces), through fmpy,
-each against its own plain-Python transcription of SPEC section 2."""
+each against its own plain-Python transcription of SPEC section 2 and against the stem-force
+derivation (isa/stem_force.py), MV and stuck."""
 
 import numpy as np
 import pytest
 
-from isa import reference, suite
+from isa import reference, stem_force, suite
 from isa.simulate import run, sampled_inputs
 
 TOL = 1e-9
@@ -26,9 +27,13 @@ def signal(test):
 def test_model_matches_its_reference(fmu, model, test, valve):
     t, op = signal(test)
     result = run(t, op, valve.fs, valve.fd, model=model)
-    expected = np.array(reference.MODELS[model](sampled_inputs(op), valve.fs, valve.fd))
-    worst = np.max(np.abs(result["MV"] - expected))
-    assert worst < TOL, f"max |MV - reference| = {worst}"
+    inputs = sampled_inputs(op)
+    for derivation in (reference.TRACES[model], stem_force.MODELS[model]):
+        mv, stuck = derivation(inputs, valve.fs, valve.fd)
+        worst = np.max(np.abs(result["MV"] - np.array(mv)))
+        assert worst < TOL, f"{derivation.__module__}: max |MV - expected| = {worst}"
+        wrong = np.nonzero(result["stuck"] != np.array(stuck))[0]
+        assert len(wrong) == 0, f"{derivation.__module__}: stuck differs at rows {wrong[:5]}"
 
 
 def test_fig5_reversal_separates_revised_from_two_layer(fmu):

@@ -1,13 +1,13 @@
 """The revised model on the 15 ISA cases and the Li 2015 Fig. 5 reversal, through fmpy.
 
 Expected traces come from the plain-Python reference (isa/reference.py), from the physical
-expectation of SPEC section 3, and from breakpoints derived by hand.
+expectation of SPEC section 3 (isa/stem_force.py), and from breakpoints derived by hand.
 """
 
 import numpy as np
 import pytest
 
-from isa import reference, suite
+from isa import reference, stem_force, suite
 from isa.simulate import run, sampled_inputs
 
 TOL = 1e-9
@@ -32,7 +32,7 @@ def test_matches_reference_and_physical_expectation(fmu, test, valve):
     inputs = sampled_inputs(op)
     expected = np.array(reference.revised(inputs, valve.fs, valve.fd))
     assert np.max(np.abs(result["MV"] - expected)) < TOL
-    physical = np.array(reference.physical(inputs, valve.fs, valve.fd))
+    physical = np.array(stem_force.revised(inputs, valve.fs, valve.fd)[0])
     assert np.max(np.abs(result["MV"] - physical)) < TOL
 
 

@@ -9,5 +9,6 @@ cargo clippy --workspace --all-targets -- -D warnings
 cargo build --workspace
 cargo test --workspace
 cargo run --release -p packaging
-.venv/bin/python -m pytest -q tests/python
+# -rs lists what was skipped; STICTION_NO_SKIPS=1 makes any skip (an unpackaged platform) fail.
+STICTION_NO_SKIPS=1 .venv/bin/python -m pytest -q -rs tests/python
 bash scripts/leak-check.sh

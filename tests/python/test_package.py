@@ -43,7 +43,7 @@ def test_any_array_like_and_strided_views_work():
     mv, _ = stictionvalve.simulate(op, 4.0, 3.0)
     assert np.array_equal(stictionvalve.simulate(list(op), 4.0, 3.0)[0], mv)
     strided = np.repeat(op, 2)[::2]
-    assert not strided.flags["C_CONTIGUOUS"] or strided.base is not None
+    assert not strided.flags["C_CONTIGUOUS"], "a strided view, not a copy"
     assert np.array_equal(stictionvalve.simulate(strided, 4.0, 3.0)[0], mv)
     assert np.ptp(mv) > 10, "the valve moves"
 

@@ -80,6 +80,18 @@ def me_runs(fmu, library):
     return run_all(fmu, library, "me")
 
 
+def test_every_platform_of_the_table_is_packaged_and_checked():
+    # A partial archive (STICTION_PLATFORMS) skips here, and the test command fails on a skip.
+    missing = sorted(set(PLATFORMS) - set(TABLE["packaged"]))
+    if missing:
+        pytest.skip(f"not packaged: {', '.join(missing)}")
+    # Each platform is either run here (natively, under Wine, under qemu) or, for macOS, only
+    # inspected (exports, slices, minimum versions, signature) by the tests below.
+    assert set(RUNNABLE) | set(MACOS) == set(PLATFORMS)
+    assert NATIVE in RUNNABLE and any(PLATFORMS[f]["test_runner"][:1] == ["wine"] for f in RUNNABLE)
+    assert any(PLATFORMS[f]["test_runner"][:1] == ["qemu-aarch64"] for f in RUNNABLE)
+
+
 def test_archive_holds_one_library_per_packaged_platform(fmu):
     names = set(zipfile.ZipFile(fmu).namelist())
     binaries_in = {n for n in names if n.startswith("binaries/")}

@@ -77,16 +77,29 @@ def test_a_worker_killed_mid_sweep_loses_no_loop_and_doubles_none(cluster, fmu, 
     at_kill = []
 
     def kill_one_worker():
-        wait_for(lambda: written(out) >= 2, 120, "no partition written")
-        workers[0].send_signal(signal.SIGKILL)
-        at_kill.append(written(out))
+        # Not by the clock: the kill waits until the scheduler shows the first worker holding
+        # tasks of this sweep, so those are lost and must be redone, however loaded the machine.
+        from dask.distributed import Client
+
+        with Client(address, timeout=60) as observer:
+            def first_worker_tasks():
+                names = {a: w["name"] for a, w in observer.scheduler_info()["workers"].items()}
+                return [key for a, keys in observer.processing().items()
+                        if names.get(a) == "first" for key in keys]
+
+            wait_for(lambda: written(out) >= 2 and first_worker_tasks(), 120,
+                     "the first worker never held a task")
+            held = first_worker_tasks()
+            workers[0].send_signal(signal.SIGKILL)
+        at_kill.append((written(out), held))
 
     killer = threading.Thread(target=kill_one_worker)
     killer.start()
     outcome = run(settings, out, scheduler=address, progress=False)
     killer.join()
     assert workers[0].wait(timeout=10) == -signal.SIGKILL
-    assert at_kill[0] < settings.partitions - 4, "the kill came mid-sweep"
+    written_at_kill, held = at_kill[0]
+    assert held and written_at_kill < settings.partitions, "the kill came mid-sweep"
     assert (outcome.loops, outcome.failed, outcome.unwritten) == (40, 0, {})
     labels, traces = read(out)
     assert labels["loop"].tolist() == list(range(40))

@@ -45,8 +45,8 @@ def test_generation_time_is_a_commit_time_and_the_entries_carry_it(fmu):
                                    "--date=format-local:%Y-%m-%dT%H:%M:%SZ"],
                                   capture_output=True, text=True, env={"TZ": "UTC"},
                                   cwd=Path(__file__).parent).stdout.split()
-    if commit_times:
-        assert stamp in commit_times
+    assert commit_times, "no git history to check the stamp against (run from a clone)"
+    assert stamp in commit_times
 
 
 def test_interface_is_as_specified(fmu):

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Mutation testing, not part of CI (it takes hours on two cores): cargo-mutants changes the
+# models, the sampling and the instance one small edit at a time and runs the Rust tests that
+# should notice (the unit tests and tests/reference_models.rs, which checks every model against
+# the plain-Python reference on the ISA suite and random commands). A mutant that survives is
+# an edit no test sees. Reports go to target/mutants/<scope>/mutants.out/ (missed.txt, caught.txt).
+#
+#   bash scripts/mutants.sh            # all three scopes
+#   bash scripts/mutants.sh model      # one of: model, sampling, instance
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[ -x .venv/bin/python ] || bash scripts/setup.sh --for-tests
+command -v cargo-mutants >/dev/null || cargo install --locked cargo-mutants@27.1.0
+export STICTION_PYTHON="$PWD/.venv/bin/python"
+
+declare -A FILES=(
+  [model]="src/model/*.rs"
+  [sampling]="src/sampling.rs"
+  [instance]="src/slave.rs src/slave/*.rs"
+)
+for scope in "${@:-model sampling instance}"; do
+  [ -n "${FILES[$scope]:-}" ] || { echo "mutants.sh: unknown scope $scope" >&2; exit 2; }
+  globs=()
+  for f in ${FILES[$scope]}; do globs+=(-f "$f"); done
+  mkdir -p "target/mutants/$scope"
+  echo "== $scope: $(cargo mutants --list "${globs[@]}" | wc -l) mutants"
+  # Exit 2 means some mutants were missed: report and go on to the next scope.
+  cargo mutants "${globs[@]}" --output "target/mutants/$scope" --jobs 1 \
+    -- --lib --test reference_models || [ $? -eq 2 ]
+  echo "missed in $scope: $(wc -l < "target/mutants/$scope/mutants.out/missed.txt")"
+done

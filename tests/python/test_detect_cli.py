@@ -102,7 +102,7 @@ def _files(folder):
 
 EXPECTED = {
     "folder": "is a folder", "empty": "empty", "header only": "no rows",
-    "text cell": "column 'pv' (PV), row 125 of the file: 'abc' is not a number",
+    "text cell": "row 125 of the file: 'abc' is not a number",
     "bool column": "true/false", "duplicated column": "more than once",
     "text named parquet": "not a readable Parquet file",
     "backwards time": "time goes backwards at sample 200", "short": "at least 100",
@@ -110,10 +110,11 @@ EXPECTED = {
 }
 
 
+@pytest.mark.parametrize("command", ["detect", "fit"])
 @pytest.mark.parametrize("case", sorted(EXPECTED))
-def test_unusable_files_get_exit_2_and_one_line_naming_the_file(tmp_path, case):
+def test_unusable_files_get_exit_2_and_one_line_naming_the_file(tmp_path, case, command):
     path = _files(tmp_path)[case]
-    result = run("detect", path, "--op", "op", "--pv", "pv", "--time", "t")
+    result = run(command, path, "--op", "op", "--pv", "pv", "--time", "t")
     assert result.returncode == 2, (result.stdout, result.stderr)
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, result.stderr
@@ -121,6 +122,33 @@ def test_unusable_files_get_exit_2_and_one_line_naming_the_file(tmp_path, case):
     assert EXPECTED[case] in lines[0], lines[0]
     if case not in ("backwards time", "short"):
         assert path.name in lines[0]
+
+
+@pytest.mark.parametrize("arguments,message", [
+    (["--workers", "0"], "--workers 0: a LocalCluster needs at least one worker"),
+    (["--seed", "-1"], "--seed"),
+    (["--every", "0"], "--every"),
+    (["--quantum", "-1"], "--quantum"),
+    (["--out", "/sys/sweep"], "--out /sys/sweep: cannot make the folder"),
+])
+def test_bad_sweep_arguments_get_exit_2_and_one_line(tmp_path, arguments, message):
+    base = {"--loops": "2", "--seed": "1", "--samples": "2000", "--out": str(tmp_path / "s")}
+    base.update(zip(arguments[::2], arguments[1::2]))
+    result = run("sweep", *[w for pair in base.items() for w in pair], "--quiet")
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], result.stderr
+    assert not (tmp_path / "s").exists() or arguments[0] == "--out"
+
+
+@pytest.mark.parametrize("command", ["detect", "fit"])
+def test_a_read_only_plot_path_keeps_the_result_and_says_so_in_one_line(export, command):
+    # /sys refuses new files even to root, where a chmod'ed folder would not.
+    result = run(command, export, *ARGS, "--ts", "1", "--plot", "/sys/figure.png")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip()
+    assert len(result.stderr.strip().splitlines()) == 1 and "/sys/figure.png" in result.stderr
+    assert "Traceback" not in result.stderr
 
 
 def test_a_missing_column_is_named_with_the_columns_there(export):

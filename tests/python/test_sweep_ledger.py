@@ -119,3 +119,24 @@ def test_a_lock_of_another_host_is_not_judged(tmp_path):
         {"host": "elsewhere", "pid": 1, "started": "earlier"}))
     with pytest.raises(ValueError, match="pid 1 on elsewhere"):
         run(Settings(loops=2, seed=1, samples=300), tmp_path, workers=1, progress=False)
+
+
+@pytest.mark.parametrize("failed,code", [(2, 0), (3, 1)])
+def test_a_sweep_whose_loops_fail_beyond_5_percent_exits_1_and_says_so(
+        monkeypatch, tmp_path, capsys, failed, code):
+    # Loops fail only on a broken engine, so the sweep's outcome is given here: 2 of 40 failed
+    # loops (5 %) is within the share, 3 (7.5 %) is beyond it.
+    import stictionvalve.dataset
+    from stictionvalve import cli
+    from stictionvalve.dataset.sweep import Outcome
+
+    outcome = Outcome(partitions=4, skipped=0, loops=40, failed=failed, seconds=1.0)
+    monkeypatch.setattr(stictionvalve.dataset, "run", lambda *args, **kwargs: outcome)
+    argv = ["sweep", "--loops", "40", "--seed", "1", "--out", str(tmp_path / "s"), "--quiet"]
+    assert cli.main(argv) == code
+    err = capsys.readouterr().err
+    if code:
+        assert err.strip() == ("stictionvalve sweep: 3 of 40 loops failed (more than 5%); "
+                               "their reasons are in the labels' 'reason' column")
+    else:
+        assert err == ""

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Mutation testing, not part of CI (it takes hours on two cores): cargo-mutants changes the
 # models, the sampling and the instance one small edit at a time and runs the Rust tests that
-# should notice (the unit tests and tests/reference_models.rs, which checks every model against
-# the plain-Python reference on the ISA suite and random commands). A mutant that survives is
-# an edit no test sees. Reports go to target/mutants/<scope>/mutants.out/ (missed.txt, caught.txt).
+# should notice: the unit tests, tests/reference_models.rs (every model against the plain-Python
+# reference on the ISA suite and random commands) and tests/sample_period.rs (the instance's
+# sampling through its safe API). The C-API tests load the cdylib, which cargo-mutants' test
+# runs do not rebuild, so they are not used here: a survivor in the instance may still be seen
+# by them or by the Python tests. A mutant that survives is an edit these tests do not see. Reports go to target/mutants/<scope>/mutants.out/ (missed.txt, caught.txt).
 #
 #   bash scripts/mutants.sh            # all three scopes
 #   bash scripts/mutants.sh model      # one of: model, sampling, instance
@@ -25,7 +27,7 @@ for scope in "${@:-model sampling instance}"; do
   mkdir -p "target/mutants/$scope"
   echo "== $scope: $(cargo mutants --list "${globs[@]}" | wc -l) mutants"
   # Exit 2 means some mutants were missed: report and go on to the next scope.
-  cargo mutants "${globs[@]}" --output "target/mutants/$scope" --jobs 1 \
-    -- --lib --test reference_models || [ $? -eq 2 ]
+  cargo mutants "${globs[@]}" --output "target/mutants/$scope" --jobs "${MUTANT_JOBS:-1}" \
+    -- --lib --test reference_models --test sample_period || [ $? -eq 2 ]
   echo "missed in $scope: $(wc -l < "target/mutants/$scope/mutants.out/missed.txt")"
 done

@@ -42,7 +42,10 @@ fn every_model_gives_the_references_mv_and_stuck() {
         let (fs, fd) = (from_bits(words[1]), from_bits(words[2]));
         let n: usize = words[3].parse().expect("a length");
         let ops: Vec<f64> = words[4..4 + n].iter().map(|w| from_bits(w)).collect();
-        let expected_mv: Vec<f64> = words[4 + n..4 + 2 * n].iter().map(|w| from_bits(w)).collect();
+        let expected_mv: Vec<f64> = words[4 + n..4 + 2 * n]
+            .iter()
+            .map(|w| from_bits(w))
+            .collect();
         let expected_stuck: Vec<bool> = words[4 + 2 * n..].iter().map(|w| *w == "1").collect();
         assert_eq!(expected_stuck.len(), n);
         let (mv, stuck) = simulate(&ops, fs, fd, kind.name(), 0.01).expect("a valid record");

@@ -416,4 +416,18 @@ mod tests {
         words.push(0.0);
         assert_eq!(Valve::restore(ModelKind::Revised, &words), None);
     }
+
+    #[test]
+    fn saved_words_are_checked_one_by_one() {
+        // A saved state's direction is -1, 0 or 1 and a flag 0 or 1; anything else is refused.
+        for d in [-1.0, 0.0, 1.0] {
+            assert_eq!(word_direction(d), Some(d));
+        }
+        for d in [-2.0, -0.5, 0.5, 2.0, f64::NAN] {
+            assert_eq!(word_direction(d), None, "{d}");
+        }
+        assert_eq!((word_flag(0.0), word_flag(1.0)), (Some(false), Some(true)));
+        assert_eq!((word_flag(0.5), word_flag(-1.0)), (None, None));
+        assert_eq!(word_finite(f64::INFINITY), None);
+    }
 }

@@ -23,9 +23,21 @@ from ._native import simulate as _simulate
 
 MODELS = tuple(model_names())
 
-from .fit import ValveFit, compare_models, fit_valve  # noqa: E402 (needs MODELS)
-from .loop import LoopFit, fit_loop  # noqa: E402
-from .detection import Detection, detect  # noqa: E402
+# The fits and detect need the [fit] extra (scipy): imported when first used, so that
+# `simulate` needs numpy alone.
+_LAZY = {"ValveFit": "fit", "compare_models": "fit", "fit_valve": "fit", "LoopFit": "loop",
+         "fit_loop": "loop", "Detection": "detection", "detect": "detection"}
+
+
+def __getattr__(name):
+    if name not in _LAZY:
+        raise AttributeError(f"module 'stictionvalve' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = ["MODELS", "Detection", "LoopFit", "ValveFit", "compare_models", "detect",
            "fit_loop", "fit_valve", "simulate"]

@@ -175,6 +175,10 @@ def sweep_command(args):
     return 0
 
 
+# The extra each command needs, and the modules of it the command imports.
+COMMAND_EXTRAS = {"fit": ("fit",), "detect": ("fit",), "sweep": ("sweep",)}
+
+
 def main(argv=None):
     from . import MODELS
 
@@ -226,14 +230,28 @@ def main(argv=None):
     plant.add_argument("--external", type=float, default=0.0,
                        help="an outside oscillating load of this amplitude (%% of travel)")
     plant.add_argument("--fault", choices=["dead", "frozen"], help="a sensor fault on PV")
-    from .detection import command as detect_command
+    from .extras import MissingExtra, require
 
-    detect_command.add_parser(commands)
-    args = parser.parse_args(argv)
-    command = {"fit": fit_command, "sweep": sweep_command, "detect": detect_command.run}[
-        args.command]
     try:
+        from .detection import command as detect_command
+
+        detect_command.add_parser(commands)
+        detect = detect_command.run
+    except MissingExtra:  # said when the command runs; the other commands still work
+        commands.add_parser("detect", help="needs the [fit] extra").add_argument(
+            "arguments", nargs=argparse.REMAINDER)
+        detect = None
+    args = parser.parse_args(argv)
+    command = {"fit": fit_command, "sweep": sweep_command, "detect": detect}[args.command]
+
+    try:
+        require(*COMMAND_EXTRAS[args.command], "the command")
+        if args.command == "sweep" and args.engine == "fmu":
+            require("fmu", "--engine fmu")
         return command(args) or 0
+    except MissingExtra as e:
+        print(f"stictionvalve {args.command}: {e}", file=sys.stderr)
+        return 2
     except (ValueError, FileNotFoundError, IsADirectoryError, PermissionError) as e:
         print(f"stictionvalve {args.command}: {e}", file=sys.stderr)
         return 2

@@ -11,7 +11,11 @@ from dataclasses import dataclass, field
 from functools import partial
 
 import numpy as np
-from scipy.optimize import minimize
+
+from .extras import require
+
+require("fit", "stictionvalve.fit_valve", ("scipy",))
+from scipy.optimize import minimize  # noqa: E402
 
 from . import search
 from ._native import simulate as _simulate

@@ -16,6 +16,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .extras import require
+
+require("fit", "stictionvalve.fit_loop", ("scipy",))
+
 from . import search
 from ._native import simulate as _simulate
 from .fit import MIN_SAMPLES, FrictionBands

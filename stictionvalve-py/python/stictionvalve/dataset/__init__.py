@@ -2,7 +2,10 @@
 `sweep.read(DIR)`. The loops' distribution is `distribution`'s docstring; the labels'
 definitions are `labels`'; the two engines are `engines`'."""
 
-from .partition import Settings
-from .sweep import Outcome, read, run
+from ..extras import require
+
+require("sweep", "stictionvalve.dataset", ("scipy", "pandas", "pyarrow"))
+from .partition import Settings  # noqa: E402
+from .sweep import Outcome, read, run  # noqa: E402
 
 __all__ = ["Outcome", "Settings", "read", "run"]

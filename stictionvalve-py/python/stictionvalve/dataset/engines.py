@@ -36,6 +36,9 @@ class FmuValve:
     extracts and instantiates it once and reuses it for every loop it runs."""
 
     def __init__(self, fmu_path):
+        from ..extras import require
+
+        require("fmu", "the sweep's FMU engine (--engine fmu)")
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import FMU2Slave
 

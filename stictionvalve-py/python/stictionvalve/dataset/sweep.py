@@ -141,6 +141,9 @@ def _probe(scheduler):
 
 
 def _client(scheduler, workers, verbose=False):
+    from ..extras import require
+
+    require("sweep", "a sweep", ("dask", "distributed"))
     from dask.distributed import Client, LocalCluster
 
     if scheduler:

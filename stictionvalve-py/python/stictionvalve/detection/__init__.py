@@ -19,6 +19,9 @@ import math
 
 import numpy as np
 
+from ..extras import require
+
+require("fit", "stictionvalve.detect", ("scipy",))
 from . import bicoherence, combine, features, horch, oscillation, quantify, shape
 from .record import Finding, UnusableRecord, prepare
 

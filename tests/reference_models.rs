@@ -1,5 +1,6 @@
 //! The Rust models against the plain-Python reference (python/isa/reference.py, written apart
-//! from this code): the 80 ISA traces and 1,500 random commands, MV and stuck at every sample.
+//! from this code): the 80 ISA traces, 1,500 random commands and 500 full of exact ties (a
+//! pent-up command equal to fs, J or fd), MV and stuck at every sample.
 //! Rust's own unit tests hold hand-derived sequences; this is what `scripts/mutants.sh` relies
 //! on to see a changed model. The reference runs in the project's venv (`STICTION_PYTHON`
 //! overrides the interpreter).
@@ -63,5 +64,5 @@ fn every_model_gives_the_references_mv_and_stuck() {
         }
         traces += 1;
     }
-    assert_eq!(traces, 80 + 5 * 300, "every trace was read");
+    assert_eq!(traces, 80 + 5 * (300 + 100), "every trace was read");
 }

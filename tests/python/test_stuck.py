@@ -33,18 +33,33 @@ HAND = {
     "choudhury": ([50, 50, 50, 52, 53, 53, 53, 53, 51, 50, 50, 52],
                   [F, F, T, F, F, T, T, T, F, F, T, F]),
 }
+# The ties, same valve: break-away to 52, creep to 53, hold (stuck at x_ss = 56), then push on
+# the way it went: 56.5 (pent-up 3.5), 57 (pent-up exactly fs = 4, or J = 1 beyond the stick
+# point: a tie, no move), 57.5 (beyond: slips to 54.5). He stops at 56 (pent-up 4, a tie),
+# slips at 56.5 (4.5) and at 57.5 is at its tie again (4).
+TIE_OP = [50, 50, 55, 56, 56, 56.5, 57, 57.5]
+TIES = {
+    "revised": ([50, 50, 52, 53, 53, 53, 53, 54.5], [T, T, F, F, T, T, T, F]),
+    "twoLayer": ([50, 50, 52, 53, 53, 53, 53, 54.5], [T, T, F, F, T, T, T, F]),
+    "he": ([50, 50, 52, 52, 52, 53.5, 53.5, 53.5], [T, T, F, T, T, F, T, T]),
+    "kano": ([50, 50, 52, 53, 53, 53, 53, 54.5], [T, T, F, F, T, T, T, F]),
+    "choudhury": ([50, 50, 52, 53, 53, 53, 53, 54.5], [F, F, F, F, T, T, T, F]),
+}
+CASES = [(name, "reversals", HAND_OP, HAND[name]) for name in HAND] + [
+    (name, "ties", TIE_OP, TIES[name]) for name in TIES]
 CODE = {name: code for code, name in reference.NAMES.items()}
 
 
-@pytest.mark.parametrize("name", list(HAND))
-def test_hand_derived_mv_and_stuck(name):
-    mv, stuck = stictionvalve.simulate(HAND_OP, 4.0, 3.0, model=name)
-    hand_mv, hand_stuck = HAND[name]
+@pytest.mark.parametrize("name,case,op,expected", CASES,
+                         ids=[f"{name}-{case}" for name, case, _, _ in CASES])
+def test_hand_derived_mv_and_stuck(name, case, op, expected):
+    mv, stuck = stictionvalve.simulate(op, 4.0, 3.0, model=name)
+    hand_mv, hand_stuck = expected
     assert mv.tolist() == hand_mv
     assert stuck.tolist() == hand_stuck
     # Both Python derivations start from the rest (element 0) and answer OP 1, 2, ...
     for derivation in (reference.TRACES[CODE[name]], stem_force.MODELS[CODE[name]]):
-        ref_mv, ref_stuck = derivation(HAND_OP, 4.0, 3.0)
+        ref_mv, ref_stuck = derivation(op, 4.0, 3.0)
         assert ref_mv[1:] == hand_mv[1:] and ref_stuck[1:] == hand_stuck[1:], derivation
 
 

@@ -20,7 +20,9 @@ declare -A FILES=(
   [sampling]="src/sampling.rs"
   [instance]="src/slave.rs src/slave/*.rs"
 )
-for scope in "${@:-model sampling instance}"; do
+scopes=("$@")
+[ ${#scopes[@]} -gt 0 ] || scopes=(model sampling instance)
+for scope in "${scopes[@]}"; do
   [ -n "${FILES[$scope]:-}" ] || { echo "mutants.sh: unknown scope $scope" >&2; exit 2; }
   globs=()
   for f in ${FILES[$scope]}; do globs+=(-f "$f"); done

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Mutation testing, not part of CI (it takes hours on two cores): cargo-mutants changes the
 # models, the sampling and the instance one small edit at a time and runs the Rust tests that
-# should notice: the unit tests, tests/reference_models.rs (every model against the plain-Python
-# reference on the ISA suite and random commands) and tests/sample_period.rs (the instance's
-# sampling through its safe API). The C-API tests load the cdylib, which cargo-mutants' test
+# should notice: the unit tests, crates/valve/tests/reference_models.rs (every model against the
+# plain-Python reference on the ISA suite and random commands) and tests/sample_period.rs (the
+# instance's sampling through its safe API). The C-API tests load the cdylib, which cargo-mutants' test
 # runs do not rebuild, so they are not used here: a survivor in the instance may still be seen
 # by them or by the Python tests. A mutant that survives is an edit these tests do not see. Reports go to target/mutants/<scope>/mutants.out/ (missed.txt, caught.txt).
 #
@@ -16,7 +16,7 @@ command -v cargo-mutants >/dev/null || cargo install --locked cargo-mutants@27.1
 export STICTION_PYTHON="$PWD/.venv/bin/python"
 
 declare -A FILES=(
-  [model]="src/model/*.rs"
+  [model]="crates/valve/src/model/*.rs"
   [sampling]="src/sampling.rs"
   [instance]="src/slave.rs src/slave/*.rs"
 )
@@ -27,9 +27,13 @@ for scope in "${scopes[@]}"; do
   globs=()
   for f in ${FILES[$scope]}; do globs+=(-f "$f"); done
   mkdir -p "target/mutants/$scope"
-  echo "== $scope: $(cargo mutants --list "${globs[@]}" | wc -l) mutants"
+  echo "== $scope: $(cargo mutants --list --workspace "${globs[@]}" | wc -l) mutants"
   # Exit 2 means some mutants were missed: report and go on to the next scope.
-  cargo mutants "${globs[@]}" --output "target/mutants/$scope" --jobs "${MUTANT_JOBS:-1}" \
-    -- --lib --test reference_models --test sample_period || [ $? -eq 2 ]
+  # The models are the valve crate's (its unit tests and tests/reference_models.rs); the
+  # sampling and the instance are the FMU crate's (its unit tests and tests/sample_period.rs).
+  if [ "$scope" = model ]; then tests=(--lib --test reference_models); else
+    tests=(--lib --test sample_period); fi
+  cargo mutants --workspace "${globs[@]}" --output "target/mutants/$scope" --jobs "${MUTANT_JOBS:-1}" \
+    -- "${tests[@]}" || [ $? -eq 2 ]
   echo "missed in $scope: $(wc -l < "target/mutants/$scope/mutants.out/missed.txt")"
 done

@@ -1,21 +1,21 @@
 #![deny(unsafe_code)]
 //! StictionValve: a sticky control valve as an FMI 2.0 Co-Simulation FMU.
 //!
-//! - [`model`]: the published stiction models, pure safe Rust, one file each.
+//! - [`model`], [`batch`], [`closed_loop`]: the valve itself, from the `valve` crate (pure safe
+//!   Rust, no FFI), re-exported.
 //! - [`variables`]: the one table of FMU variables, from which everything else is derived.
 //! - [`description`]: writes `modelDescription.xml` from that table.
 //! - [`slave`], [`sampling`], [`state_machine`], [`saved_state`]: the co-simulation logic,
 //!   still safe Rust.
 //! - `fmi`: the thin C boundary, the only place with `unsafe`.
 
-pub mod batch;
-pub mod closed_loop;
+pub use valve::{batch, closed_loop, model};
+
 pub mod description;
 pub mod description3;
 pub mod exported_functions;
 #[allow(unsafe_code)]
 mod fmi;
-pub mod model;
 pub mod refusal;
 pub mod sampling;
 pub mod saved_state;

@@ -1,4 +1,4 @@
-"""The plain-Python reference's traces for a Rust test (tests/reference_models.rs), on stdout.
+"""The plain-Python reference's traces for a Rust test (crates/valve/tests/reference_models.rs).
 
 One line a trace: `model fs fd n op... mv... stuck...`, floats as IEEE-754 bits in hex, stuck
 as 0/1; element n answers OP n, element 0 is the rest. The 80 ISA traces, then random commands

@@ -1,6 +1,6 @@
 //! `stictionvalve._native`: the FMU's valve models on numpy arrays. Thin: it converts arrays
-//! and errors; the simulation is `stiction_valve::batch` (a valve on an OP record) and
-//! `stiction_valve::closed_loop` (a valve in a PI loop), the models the FMU runs.
+//! and errors; the simulation is `valve::batch` (a valve on an OP record) and
+//! `valve::closed_loop` (a valve in a PI loop), the models the FMU runs.
 
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -31,7 +31,7 @@ fn simulate<'py>(
 ) -> PyResult<Trace<'py>> {
     let ops = contiguous(&op);
     let (mv, stuck) = py
-        .detach(|| stiction_valve::batch::simulate(&ops, fs, fd, model, ts))
+        .detach(|| valve::batch::simulate(&ops, fs, fd, model, ts))
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok((mv.into_pyarray(py), stuck.into_pyarray(py)))
 }
@@ -46,7 +46,7 @@ fn contiguous<'a>(array: &'a PyReadonlyArray1<'_, f64>) -> std::borrow::Cow<'a, 
     }
 }
 
-/// OP, PV, MV and stuck of a PI loop around the named valve (`stiction_valve::closed_loop`:
+/// OP, PV, MV and stuck of a PI loop around the named valve (`valve::closed_loop`:
 /// the formulas are there); a ValueError that names what is wrong otherwise.
 #[pyfunction]
 #[pyo3(signature = (sp, load, noise, *, model, fs, fd, pole, gain, offset, delay, kc, ki, op0, y0))]
@@ -68,7 +68,7 @@ fn simulate_loop<'py>(
     op0: f64,
     y0: f64,
 ) -> PyResult<LoopTrace<'py>> {
-    use stiction_valve::closed_loop::{Controller, Drive, Process, Start, simulate};
+    use valve::closed_loop::{Controller, Drive, Process, Start, simulate};
     let (sp, load, noise) = (contiguous(&sp), contiguous(&load), contiguous(&noise));
     let drive = Drive {
         sp: &sp,
@@ -97,7 +97,7 @@ fn simulate_loop<'py>(
 /// The model names, in the order of the FMU's `model` codes 1, 2, ...
 #[pyfunction]
 fn model_names() -> Vec<&'static str> {
-    stiction_valve::model::ModelKind::ALL
+    valve::model::ModelKind::ALL
         .iter()
         .map(|k| k.name())
         .collect()

@@ -66,3 +66,16 @@ def test_bad_input_raises_a_value_error_that_names_it(op, fs, fd, model, message
 def test_a_bad_sample_period_is_refused():
     with pytest.raises(ValueError, match="ts = 0 must be a finite number > 0"):
         stictionvalve.simulate([50.0, 51.0], 4.0, 3.0, ts=0.0)
+
+
+def test_the_package_is_built_from_the_valve_crate_alone():
+    # No FMI in the Python package: no fmi-sys, so no bindgen and no libclang to build it.
+    import subprocess
+    from pathlib import Path
+
+    tree = subprocess.run(["cargo", "tree", "-p", "stictionvalve-py", "-e", "normal",
+                           "--prefix", "none"], capture_output=True, text=True, check=True,
+                          cwd=Path(__file__).resolve().parents[2]).stdout
+    crates = {line.split()[0] for line in tree.splitlines() if line.strip()}
+    assert "valve" in crates and "stiction_valve" not in crates
+    assert not crates & {"fmi-sys", "bindgen", "clang-sys"}, crates

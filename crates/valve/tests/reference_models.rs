@@ -8,15 +8,15 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use stiction_valve::batch::simulate;
-use stiction_valve::model::ModelKind;
+use valve::batch::simulate;
+use valve::model::ModelKind;
 
 fn from_bits(word: &str) -> f64 {
     f64::from_bits(u64::from_str_radix(word, 16).expect("a reference float in hex"))
 }
 
 fn reference_lines() -> String {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let python = std::env::var_os("STICTION_PYTHON")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join(".venv/bin/python"));

@@ -6,31 +6,23 @@ use std::ops::Range;
 
 /// How close to an instant counts as on it: the FMU's own time tolerance, but never more than a
 /// small part of Ts (a master's t drifts by rounding as it adds up its steps).
-#[inline(always)]
 fn tolerance(t: f64, ts: f64) -> f64 {
     tolerance_within(t, tolerance_of_period(ts))
 }
 
 /// The part of Ts that [`tolerance`] never exceeds.
-#[inline(always)]
 fn tolerance_of_period(ts: f64) -> f64 {
     1e-3 * ts
 }
 
 /// [`tolerance`] given [`tolerance_of_period`], which the cache keeps.
-#[inline(always)]
 fn tolerance_within(t: f64, of_ts: f64) -> f64 {
-    // Plain compares, not f64::max/min: both sides are numbers here (t is checked finite by
-    // the callers, Ts > 0), and the NaN handling of min/max costs five instructions a step.
-    let magnitude = t.abs();
-    let own = 1e-9 * if magnitude > 1.0 { magnitude } else { 1.0 };
-    if own < of_ts { own } else { of_ts }
+    (1e-9 * t.abs().max(1.0)).min(of_ts)
 }
 
 /// The largest n with n·Ts <= t (within the tolerance); `None` when it would be more than
 /// [`MAX_SAMPLE_INDEX`] (or t is not finite): instants that far out are not exact floats. The
-/// estimate multiplies by 1/Ts (the correction below makes the result exact either way), which
-/// spares a step its divisions.
+/// estimate multiplies by 1/Ts; the correction below makes the result exact either way.
 fn last_at_or_before(t: f64, ts: f64, inverse_ts: f64) -> Option<i64> {
     let limit = t + tolerance(t, ts);
     let quotient = limit * inverse_ts;
@@ -40,8 +32,7 @@ fn last_at_or_before(t: f64, ts: f64, inverse_ts: f64) -> Option<i64> {
         return None;
     }
     // The float quotient can be off by one either way (and truncation rounds negative
-    // quotients up); settle it against the instants. Truncation, not floor(): floor is a libm
-    // call on baseline x86-64, and this runs on every step.
+    // quotients up): settle it against the instants.
     let mut n = quotient as i64;
     while (n as f64) * ts > limit {
         n -= 1;
@@ -69,8 +60,7 @@ pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
 /// first sample index after that time, and the instants at and after that index: the likely
 /// answer for the next step, which starts where the last one ended. A cache, not state: it
 /// depends on nothing but Ts and that time, and every answer is checked against them (or
-/// computed afresh, or asked of [`Self::going_on_from_last_end`] by a caller that checked where
-/// the cache continues from), so copies and comparisons of the slave ignore it.
+/// computed afresh), so copies and comparisons of the slave ignore it.
 #[derive(Clone, Copy, Debug)]
 pub struct SampleCache {
     ts: f64,
@@ -115,7 +105,6 @@ impl SampleCache {
     }
 
     /// Records `next` as the first index after `time`, where the last step ended.
-    #[inline(always)]
     fn go_on_from(&mut self, next: i64, time: f64) {
         self.next = next;
         if (-FAST_COUNT_LIMIT..FAST_COUNT_LIMIT).contains(&next) {
@@ -129,16 +118,21 @@ impl SampleCache {
 
     /// The sample indices n with from < n·Ts <= to (within the tolerance); `None` beyond
     /// [`MAX_SAMPLE_INDEX`].
-    #[inline(always)]
+    #[inline]
     pub fn samples(&mut self, from: f64, to: f64, ts: f64) -> Option<Range<i64>> {
-        if let Some(instant) = self.going_on(from, to, ts) {
-            return Some(match instant {
-                Some(n) => n..n + 1,
-                None => self.next..self.next,
-            });
+        match self.going_on(from, to, ts) {
+            Some(Some(n)) => Some(n..n + 1),
+            Some(None) => Some(self.next..self.next),
+            None => self.counted_afresh(from, to, ts),
         }
-        self.keep_for(ts);
-        // Any other step (a jump, several instants, another Ts) is counted afresh.
+    }
+
+    /// [`Self::samples`] for any other step (a jump, several instants, another Ts).
+    #[inline(never)]
+    fn counted_afresh(&mut self, from: f64, to: f64, ts: f64) -> Option<Range<i64>> {
+        if self.ts != ts {
+            *self = SampleCache::for_period(ts);
+        }
         let first = last_at_or_before(from, ts, self.inverse_ts)? + 1;
         let last = last_at_or_before(to, ts, self.inverse_ts)?;
         if last < first {
@@ -150,48 +144,16 @@ impl SampleCache {
         Some(first..last + 1)
     }
 
-    /// [`Self::samples`] for the usual step: one that starts exactly where the last one ended
-    /// and reaches at most one instant further. `Some` of the index of the instant it holds,
-    /// if any; `None` for any other step (nothing changes then). Exact: the step's first
-    /// instant is the last one's `next`, and these compares of its end (with its tolerance)
-    /// with the instants are the ones that settle the general answer.
-    #[inline(always)]
-    pub fn going_on(&mut self, from: f64, to: f64, ts: f64) -> Option<Option<i64>> {
-        if self.ts != ts {
+    /// [`Self::samples`] for a step that starts exactly where the last one ended, in the same
+    /// period, and reaches at most one instant further: `Some` of the index of the instant it
+    /// holds, if any; `None` for any other step (nothing changes then). Exact: the step's
+    /// first instant is the last one's `next`, and these compares of its end (with its
+    /// tolerance) with the instants are the ones that settle the general answer.
+    #[inline]
+    fn going_on(&mut self, from: f64, to: f64, ts: f64) -> Option<Option<i64>> {
+        if self.ts != ts || from != self.continues_from {
             return None;
         }
-        self.going_on_in_period(from, to)
-    }
-
-    /// Makes this a cache for the period `ts` (a new one if it was for another), so that
-    /// [`Self::going_on_in_period`] may be asked.
-    pub fn keep_for(&mut self, ts: f64) {
-        if self.ts != ts {
-            *self = SampleCache::for_period(ts);
-        }
-    }
-
-    /// [`Self::going_on`] for a cache known to be for the step's period ([`Self::keep_for`]).
-    #[inline(always)]
-    pub fn going_on_in_period(&mut self, from: f64, to: f64) -> Option<Option<i64>> {
-        // The step starts where the last one ended: its first instant is `next`.
-        if from != self.continues_from {
-            return None;
-        }
-        self.going_on_from_last_end(to)
-    }
-
-    /// True when the cache's quick answer is for a step from `time` ([`Self::going_on_in_period`]
-    /// would not decline it for where it starts).
-    pub fn continues_from(&self, time: f64) -> bool {
-        self.continues_from == time
-    }
-
-    /// [`Self::going_on_in_period`] for a step its caller knows to start where the last one
-    /// ended ([`Self::continues_from`] was true for its start, and every step since went
-    /// through here or through [`Self::samples`]).
-    #[inline(always)]
-    pub fn going_on_from_last_end(&mut self, to: f64) -> Option<Option<i64>> {
         let limit = to + tolerance_within(to, self.of_ts);
         if limit < self.at_next {
             // Going on from `to` keeps `next` only for a step that ends after it starts (the
@@ -202,14 +164,10 @@ impl SampleCache {
             self.continues_from = to;
             return Some(None);
         }
-        if limit < self.at_following {
-            let next = self.next;
-            if next + 1 >= FAST_COUNT_LIMIT {
-                // 2^51 instants on: the general answer counts it, and leaves no quick one.
-                std::hint::cold_path();
-                return None;
-            }
+        // Beyond 2^51 instants the general answer counts it, and leaves no quick one.
+        if limit < self.at_following && self.next + 1 < FAST_COUNT_LIMIT {
             // The instants around the next index are known but one.
+            let next = self.next;
             self.next = next + 1;
             self.continues_from = to;
             self.at_next = self.at_following;
@@ -346,11 +304,11 @@ mod tests {
         let mut cache = SampleCache::default();
         assert_eq!(cache.samples(0.0, from, ts), Some(1..11));
         let to = from - 1e-13;
-        assert_eq!(cache.going_on_in_period(from, to), None, "declined");
+        assert_eq!(cache.going_on(from, to, ts), None, "declined");
         assert_eq!(cache.samples(from, to, ts), Some(11..11), "holds nothing");
-        assert_eq!(cache.going_on_in_period(to, 0.11), None, "not continued");
+        assert_eq!(cache.going_on(to, 0.11, ts), None, "not continued");
         assert_eq!(cache.samples(to, 0.11, ts), Some(11..12));
-        assert_eq!(cache.going_on_in_period(0.11, 0.12), Some(Some(12)));
+        assert_eq!(cache.going_on(0.11, 0.12, ts), Some(Some(12)));
     }
 
     #[test]

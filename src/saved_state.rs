@@ -222,7 +222,6 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
         interface,
         sampled_until,
         samples: Default::default(),
-        usual: Default::default(),
     })
 }
 

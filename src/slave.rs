@@ -13,28 +13,15 @@ use crate::variables::{
 
 mod model_exchange;
 mod stop_time;
-mod usual_step;
 
 pub(crate) use stop_time::StopTime;
 
 pub use model_exchange::EventInfo;
-pub(crate) use usual_step::UsualStep;
 
 use crate::refusal::{Refusal, ValveResult};
 
-/// A finite number, by one float compare (NaN fails it): `f64::is_finite` is integer work on
-/// the bits, and the step asks this several times.
-#[inline]
-fn finite(x: f64) -> bool {
-    // x · 0 is ±0 for a finite x and NaN for an infinite or NaN one, and `<=` is one branch
-    // where `==` is two. LLVM turns `x.abs() < INFINITY` back into the integer test (7
-    // instructions against 6).
-    x * 0.0 <= 0.0
-}
-
 /// A parameter's value against the table: finite, and within its min and max where it has
 /// them. Inputs are not checked here: a NaN OP is refused by the sample that would use it.
-#[inline(always)]
 fn check_range(var: &'static Variable, value: f64) -> ValveResult<()> {
     if var.causality != Causality::Parameter {
         return Ok(());
@@ -70,13 +57,12 @@ impl Running {
         &self.valve
     }
 
-    #[inline(always)]
     pub fn output(&self) -> Output {
         self.output
     }
 
     /// One sample of OP = `u` at `time`; a break-away or sticking is reported to `on_event`.
-    #[inline(always)]
+    #[inline]
     fn sample_at(&mut self, time: f64, u: f64, on_event: &mut impl FnMut(StepEvent)) {
         let before = self.output;
         self.output = self.valve.sample(&self.friction, u);
@@ -116,7 +102,7 @@ struct Instants {
 
 impl Instants {
     /// The time of sample `n` and the OP it samples (Ts = 0: the one sample, at t).
-    #[inline(always)]
+    #[inline]
     fn at(&self, n: i64) -> (f64, f64) {
         if self.ts == 0.0 {
             return (self.t, self.op);
@@ -129,7 +115,7 @@ impl Instants {
         (time, self.op + self.slope * (time - self.t))
     }
 
-    #[inline(always)]
+    #[inline]
     fn sample(self, running: &mut Running, on_event: &mut impl FnMut(StepEvent)) {
         // Once per step at its start (Ts = 0), or the one instant a step of Ts holds: no
         // fixed point to look for.
@@ -186,9 +172,6 @@ pub struct Slave {
     pub(crate) sampled_until: f64,
     /// Where the next step's samples start (a cache: not saved, not compared).
     pub(crate) samples: SampleCache,
-    /// What the usual step may take as settled (see [`Slave::settle_usual_step`]; not saved,
-    /// not compared).
-    pub(crate) usual: UsualStep,
 }
 
 impl Default for Slave {
@@ -224,7 +207,6 @@ impl Slave {
             interface,
             sampled_until: 0.0,
             samples: SampleCache::default(),
-            usual: UsualStep::Unsettled,
         }
     }
 
@@ -246,7 +228,7 @@ impl Slave {
 
     /// Fails with a message naming the state when the call is out of sequence or of the other
     /// interface (the FMI layer puts the function's name in front).
-    #[inline(always)]
+    #[inline]
     pub fn require(&self, call: Call) -> ValveResult<()> {
         if let Some(interface) = call.interface()
             && interface != self.interface
@@ -353,7 +335,7 @@ impl Slave {
     }
 
     /// Finds a variable and checks that it may be set now.
-    #[inline(always)]
+    #[inline]
     fn settable(&self, vr: u32, var_type: VarType) -> ValveResult<&'static Variable> {
         let Some(var) = variables::find(vr, var_type) else {
             return Err(Refusal::UnknownReference { vr, var_type });
@@ -375,7 +357,7 @@ impl Slave {
         }
     }
 
-    #[inline(always)]
+    #[inline]
     fn lengths_match(vrs: usize, values: usize) -> ValveResult<()> {
         if vrs == values {
             Ok(())
@@ -386,7 +368,7 @@ impl Slave {
 
     /// Where each settable Real lives: one match serves the check and the assignment, so a
     /// settable variable of the table without storage is refused, never silently ignored.
-    #[inline(always)]
+    #[inline]
     fn real_slot(&mut self, vr: u32) -> Option<&mut f64> {
         match vr {
             vr::OP => Some(&mut self.op),
@@ -404,58 +386,36 @@ impl Slave {
         }
     }
 
-    /// Sets Reals; all or nothing: a bad entry leaves every variable as it was.
-    #[inline(always)]
+    /// Sets Reals; all or nothing: every entry is checked before any is stored.
+    #[inline]
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
         self.require(Call::SetReal)?;
         Self::lengths_match(vrs.len(), values.len())?;
-        // One value, the usual call, needs no second pass: checked, then stored.
+        // One value, the usual call, is checked and stored in one pass.
         if let (&[vr], &[value]) = (vrs, values) {
-            return self.set_real(vr, value);
+            *self.real_to_set(vr, value)? = value;
+            return Ok(());
         }
-        self.set_many_reals(vrs, values)
+        self.set_several_reals(vrs, values)
     }
 
-    /// Out of line, so that the one-value call above keeps to a few registers.
     #[inline(never)]
-    fn set_many_reals(&mut self, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
+    fn set_several_reals(&mut self, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
         for (&vr, &value) in vrs.iter().zip(values) {
             self.real_to_set(vr, value)?;
         }
         for (&vr, &value) in vrs.iter().zip(values) {
-            self.set_real(vr, value)?;
+            *self.real_to_set(vr, value)? = value;
         }
         Ok(())
     }
 
     /// Where a Real goes, once the variable may be set now and the value fits it.
-    #[inline(always)]
+    #[inline]
     fn real_to_set(&mut self, vr: u32, value: f64) -> ValveResult<&mut f64> {
         let var = self.settable(vr, VarType::Real)?;
         check_range(var, value)?;
         self.real_slot(vr).ok_or(Refusal::Unsettable { var })
-    }
-
-    #[inline(always)]
-    fn set_real(&mut self, vr: u32, value: f64) -> ValveResult<()> {
-        // An input (OP, set every step) may be set whenever a setter is allowed and takes any
-        // value (a step refuses a non-finite OP): what `real_to_set` finds for it, in one
-        // compare (a test holds the two to the table).
-        if let Some(slot) = self.input_real_slot(vr) {
-            *slot = value;
-            return Ok(());
-        }
-        *self.real_to_set(vr, value)? = value;
-        Ok(())
-    }
-
-    /// Where each Real input lives.
-    #[inline(always)]
-    fn input_real_slot(&mut self, vr: u32) -> Option<&mut f64> {
-        match vr {
-            vr::OP => Some(&mut self.op),
-            _ => None,
-        }
     }
 
     /// Input derivatives: the first derivative of OP at the current time, which the
@@ -517,23 +477,20 @@ impl Slave {
     }
 
     /// The outputs now: at rest during initialisation, else the last sample's result.
+    #[inline]
     fn output(&self) -> Output {
         match &self.running {
             Some(running) => running.output(),
-            None => {
-                // Read once or twice an experiment: the running valve's read falls through.
-                std::hint::cold_path();
-                Output {
-                    mv: self.op.clamp(0.0, 100.0),
-                    stuck: true,
-                }
-            }
+            None => Output {
+                mv: self.op.clamp(0.0, 100.0),
+                stuck: true,
+            },
         }
     }
 
     /// The value of each Real of the table; `None` is an unknown reference (a table entry
     /// missing here is refused, and a test reads every entry).
-    #[inline(always)]
+    #[inline]
     fn real(&self, vr: u32) -> Option<f64> {
         match vr {
             vr::OP => Some(self.op),
@@ -562,7 +519,7 @@ impl Slave {
     /// Reads `values` through `read`, the one accessor of the type (a unit test checks that it
     /// knows every variable of the table). On an unknown reference the call fails; the values
     /// before it may have been written, which a failed get allows.
-    #[inline(always)]
+    #[inline]
     fn get<T>(
         vrs: &[u32],
         values: &mut [T],
@@ -577,24 +534,20 @@ impl Slave {
             }
             None => Err(Refusal::UnknownReference { vr, var_type }),
         };
-        // One value, the usual call, without a loop.
-        if let (&[vr], [value]) = (vrs, &mut *values) {
-            return read_one(vr, value);
-        }
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
             read_one(vr, value)?;
         }
         Ok(())
     }
 
-    #[inline(always)]
+    #[inline]
     pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> ValveResult<()> {
         self.require(Call::GetReal)?;
         Self::get(vrs, values, VarType::Real, |vr| self.real(vr))
     }
 
     /// [`Self::get_reals`] where time, the independent variable FMI 3.0 declares, is a Real too.
-    #[inline(always)]
+    #[inline]
     pub fn get_reals_and_time(&self, vrs: &[u32], values: &mut [f64]) -> ValveResult<()> {
         self.require(Call::GetReal)?;
         Self::get(vrs, values, VarType::Real, |vr| {
@@ -604,43 +557,6 @@ impl Slave {
                 self.real(vr)
             }
         })
-    }
-
-    /// The Real masters read every step, MV, for the hot path (`None` for any other
-    /// reference): what [`Self::get_reals`] reads for it, once the call is allowed.
-    #[inline(always)]
-    pub fn usual_real(&self, vr: u32) -> Option<f64> {
-        (vr == vr::MV).then(|| self.output().mv)
-    }
-
-    /// The Boolean masters read every step, stuck, as [`Self::usual_real`].
-    #[inline(always)]
-    pub fn usual_boolean(&self, vr: u32) -> Option<bool> {
-        (vr == vr::STUCK).then(|| self.output().stuck)
-    }
-
-    /// The Real masters set every step, OP, with one compare of its reference: what
-    /// [`Self::set_reals`] does with one input once the call is allowed (inputs take any
-    /// value). False, having changed nothing, for any other reference.
-    #[inline(always)]
-    pub fn usual_set_real(&mut self, vr: u32, value: f64) -> bool {
-        let Some(slot) = self.input_real_slot(vr) else {
-            return false;
-        };
-        *slot = value;
-        true
-    }
-
-    /// No usual set: every set of the type goes the full way.
-    #[inline(always)]
-    pub fn no_usual_set<T>(&mut self, _vr: u32, _value: T) -> bool {
-        false
-    }
-
-    /// No usual read: every read of the type goes the full way.
-    #[inline(always)]
-    pub fn no_usual<T>(&self, _vr: u32) -> Option<T> {
-        None
     }
 
     pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> ValveResult<()> {
@@ -658,7 +574,7 @@ impl Slave {
     /// matches within the time tolerance), OP held at its value for `t` or
     /// extrapolated with the input derivative. From then on MV and stuck report the last sample.
     /// `on_event` hears of break-aways, sticking and skipped fixed-point samples.
-    #[inline(always)]
+    #[inline]
     pub fn do_step(
         &mut self,
         t: f64,
@@ -694,14 +610,14 @@ impl Slave {
     }
 
     /// The checks of a step before its samples are known (see [`Self::do_step`]).
-    #[inline(always)]
+    #[inline]
     fn check_step(&self, t: f64, h: f64) -> ValveResult<()> {
         self.require(Call::DoStep)?;
         self.check_step_arguments(t, h)
     }
 
     /// The checks of a step that depend on its arguments (see [`Self::check_step`]).
-    #[inline(always)]
+    #[inline]
     fn check_step_arguments(&self, t: f64, h: f64) -> ValveResult<()> {
         self.check_step_timing(t, h)?;
         self.check_step_end(t, h)?;
@@ -709,20 +625,14 @@ impl Slave {
     }
 
     /// A step of h > 0 from the FMU's time (see [`Self::check_step`]).
-    #[inline(always)]
+    #[inline]
     fn check_step_timing(&self, t: f64, h: f64) -> ValveResult<()> {
-        // Finiteness by float compares (NaN fails every one): `is_finite` is integer work on
-        // the bits, and these run on every step.
-        let positive = h > 0.0; // false for NaN too
+        // A NaN h or t fails both tests.
+        let positive = h > 0.0;
         if !positive {
             return Err(Refusal::StepSize { h });
         }
-        // A master that adds up its steps passes exactly the time the last step ended at: one
-        // compare settles that and falls through; any other t gets the tolerance, out of line.
-        let on_time = t == self.time || {
-            std::hint::cold_path();
-            (t - self.time).abs() <= time_tolerance(self.time)
-        };
+        let on_time = (t - self.time).abs() <= time_tolerance(self.time);
         if !on_time {
             return Err(Refusal::OffTime { t, time: self.time });
         }
@@ -732,14 +642,14 @@ impl Slave {
     /// A finite end no later than the stop time, once [`Self::check_step_timing`] has passed,
     /// by one compare ([`StopTime::admits`]). Without a stop time nothing else bounds the end:
     /// an infinite time would make every later communication point match.
-    #[inline(always)]
+    #[inline]
     fn check_step_end(&self, t: f64, h: f64) -> ValveResult<()> {
         let end = t + h;
         if !self.stop_time.admits(end) {
             return Err(match self.stop_time.get() {
                 Some(stop) if end < f64::INFINITY => Refusal::PastStopTime { end, stop },
                 // t is finite (it matches the FMU's time) and h > 0, so the end is +inf.
-                _ if finite(h) => Refusal::StepEndNotFinite { t, h },
+                _ if h.is_finite() => Refusal::StepEndNotFinite { t, h },
                 _ => Refusal::StepSize { h },
             });
         }
@@ -747,9 +657,9 @@ impl Slave {
     }
 
     /// A finite OP for the step from t (see [`Self::check_step`]).
-    #[inline(always)]
+    #[inline]
     fn check_op(&self, t: f64) -> ValveResult<()> {
-        if !finite(self.op) {
+        if !self.op.is_finite() {
             return Err(Refusal::OpNotFinite { op: self.op, t });
         }
         Ok(())
@@ -757,7 +667,7 @@ impl Slave {
 
     /// The checks of an extrapolated OP (an input derivative with Ts > 0) over `samples`
     /// samples of a step of `h`.
-    #[inline(always)]
+    #[inline]
     fn check_extrapolation(&self, h: f64, samples: i64) -> ValveResult<()> {
         let (op, slope, ts) = (self.op, self.op_slope, self.ts);
         if slope != 0.0 && ts > 0.0 {
@@ -772,7 +682,7 @@ impl Slave {
     }
 
     /// The instants `samples` of a step from `t`, with the OP each samples.
-    #[inline(always)]
+    #[inline]
     fn instants(&self, t: f64, samples: std::ops::Range<i64>) -> Instants {
         Instants {
             samples,
@@ -785,7 +695,7 @@ impl Slave {
 
     /// A step's end: the new time, and the input derivative used up. `sampled_until` is left
     /// to Model Exchange: a step's instants are counted by the sample cache.
-    #[inline(always)]
+    #[inline]
     fn end_step(&mut self, end: f64) {
         self.time = end;
         self.op_slope = 0.0;
@@ -836,62 +746,21 @@ mod tests {
     }
 
     #[test]
-    fn the_real_inputs_are_the_tables_and_set_as_any_other_real_would_be() {
+    fn the_real_inputs_take_any_value_whenever_a_set_is_allowed() {
+        // A step refuses a non-finite OP; the set itself does not.
         for vr in 0..=variables::VARIABLES.len() as u32 + 2 {
             let input = variables::find(vr, VarType::Real)
                 .is_some_and(|var| var.causality == Causality::Input);
-            let mut slave = initialised(40.0);
-            assert_eq!(slave.input_real_slot(vr).is_some(), input, "vr {vr}");
             if input {
+                let mut slave = initialised(40.0);
                 for value in [0.0, -5.0, 1e300, f64::NAN, f64::INFINITY] {
-                    assert!(slave.real_to_set(vr, value).is_ok(), "vr {vr} = {value}");
-                }
-            }
-            // The usual set is the full set of one input, and declines anything else
-            // untouched.
-            for value in [55.0, f64::NAN] {
-                let (mut usual, mut full) = (slave.clone(), slave.clone());
-                let done = usual.usual_set_real(vr, value);
-                assert_eq!(done, input, "vr {vr}");
-                if done {
-                    full.set_reals(&[vr], &[value]).unwrap();
-                    assert_eq!(format!("{usual:?}"), format!("{full:?}"), "vr {vr}");
-                } else {
-                    assert_eq!(format!("{usual:?}"), format!("{slave:?}"), "vr {vr}");
+                    assert!(
+                        slave.set_reals(&[vr], &[value]).is_ok(),
+                        "vr {vr} = {value}"
+                    );
                 }
             }
         }
-    }
-
-    #[test]
-    fn the_usual_reads_are_what_the_full_reads_give() {
-        // The states a get is allowed in (the hot path asks the usual read only then).
-        let mut initialising = Slave::new();
-        initialising.setup_experiment(0.0, None).unwrap();
-        initialising.enter_initialization_mode().unwrap();
-        let mut slaves = vec![initialising, initialised(40.0), initialised(120.0)];
-        let mut moved = initialised(40.0);
-        moved.set_reals(&[vr::OP], &[90.0]).unwrap();
-        moved.do_step(0.0, 0.01, |_| {}).unwrap();
-        slaves.push(moved);
-        let mut usual = 0;
-        for slave in &slaves {
-            for vr in 0..=variables::VARIABLES.len() as u32 + 2 {
-                let mut real = [f64::NAN];
-                if let Some(value) = slave.usual_real(vr) {
-                    usual += 1;
-                    slave.get_reals(&[vr], &mut real).unwrap();
-                    assert_eq!(value.to_bits(), real[0].to_bits(), "vr {vr}");
-                }
-                let mut boolean = [false];
-                if let Some(value) = slave.usual_boolean(vr) {
-                    usual += 1;
-                    slave.get_booleans(&[vr], &mut boolean).unwrap();
-                    assert_eq!(value, boolean[0], "vr {vr}");
-                }
-            }
-        }
-        assert_eq!(usual, 2 * slaves.len(), "MV and stuck, in every slave");
     }
 
     #[test]

@@ -1,7 +1,6 @@
-//! The hot entry points (get, set, step) run their body a second time, out of line, when it
-//! refuses, to write the message. That is only right if a refused body changed nothing and says
-//! the same thing twice: every kind of refusal of the three calls, on a running valve, must
-//! leave one message (named for the function) and the valve's values as they were.
+//! The calls masters make every step (get, set, step): every kind of refusal of the three, on a
+//! running valve, must leave one message (named for the function) and the valve's values as
+//! they were.
 
 mod common;
 

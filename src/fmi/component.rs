@@ -12,7 +12,7 @@ use super::logger::Logger;
 use super::names::{FmiVersion, name};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
-use crate::state_machine::{Call, Interface};
+use crate::state_machine::Call;
 
 /// Marks live instances, so a stale or foreign pointer is refused instead of used. Its upper
 /// half is zero so that x86-64 compares all 64 bits with one instruction (an immediate is 32
@@ -79,13 +79,6 @@ impl Component {
             (*component).magic = 0;
             drop(Box::from_raw(component));
         }
-    }
-
-    /// Settles what the hot step may take as given until the next call that goes the full
-    /// way: every such call ends here ([`guarded`], [`finish`]).
-    fn settle(&mut self) {
-        let logger = &self.logger;
-        self.slave.settle_usual_step(|| logger.events_enabled());
     }
 
     /// Logs the outcome of a call and turns it into a status.
@@ -185,23 +178,12 @@ impl Drop for Component {
     }
 }
 
-/// Runs an entry point's body on a checked instance: NULL or foreign pointers are refused, the
-/// call sequence is checked first (so no body runs out of sequence), every message the body
-/// logs is prefixed with the function's name, and a panic becomes fmi2Fatal and leaves the
-/// instance in the Fatal state, where only fmi2FreeInstance is allowed.
-#[inline]
-pub fn guard(
-    c: fmi2Component,
-    call: Call,
-    body: impl FnOnce(&mut Component) -> fmi2Status,
-) -> fmi2Status {
-    guarded(c, call, |component| Ok(body(component)))
-}
-
-/// [`guard`] for a body that answers with a refusal or a status: the hot entry points (get,
-/// set, step), whose successful path then makes no call at all. Everything else (messages,
-/// panics, handing queued log messages over) happens in [`finish`], out of line.
-#[inline]
+/// Every entry point's one path: NULL or foreign pointers are refused, the call sequence is
+/// checked first (so no body runs out of sequence), the body runs under the panic guard, and
+/// anything but a plain success (a refusal, a panic, messages to deliver) ends in [`finish`],
+/// out of line, which writes the message under the function's name. A panic becomes
+/// fmi2Fatal and leaves the instance in the Fatal state, where only fmi2FreeInstance is
+/// allowed.
 pub fn guarded(
     c: fmi2Component,
     call: Call,
@@ -223,52 +205,18 @@ pub fn guarded(
         Err(refusal) => Ok(Err(refusal)),
     };
     match outcome {
-        Ok(Ok(status)) if !component.logger.has_queued() => {
-            // A Model Exchange call that succeeds was made on a Model Exchange instance, which
-            // is never settled (and one made on a Co-Simulation instance is refused, and
-            // settles in `finish`): nothing to do, and `call` is a constant here.
-            if call.interface() != Some(Interface::ModelExchange) {
-                component.settle();
-            }
-            status
-        }
+        Ok(Ok(status)) if !component.logger.has_queued() => status,
         outcome => finish(component, outcome),
     }
 }
 
-/// The body of a hot entry point: the call's arguments, and what to do with them. A trait with
-/// always-inlined methods rather than a closure, so that [`hot_path`] and [`in_full`] each get
-/// the body inlined, not a shared out-of-line copy.
-pub trait HotBody: Copy {
-    /// The call in full: done, or refused with why.
-    fn run(self, component: &mut Component) -> ValveResult<()>;
-
-    /// The usual case of the call, on the hot path: true when done as [`Self::run`] would
-    /// have done it; false when it declines, having changed nothing, and `run` must be asked.
-    /// It is given the valve alone, so nothing it does can log (and nothing is left to
-    /// deliver after it). By default it declines.
-    #[inline(always)]
-    fn run_usual(self, _slave: &mut Slave) -> bool {
-        false
-    }
-}
-
-/// A hot body that needs the valve alone (get, set): its usual case is the call itself, its
-/// refusal dropped (`run` says it again, out of line).
-pub trait OnSlave: Copy {
-    fn on(self, slave: &mut Slave) -> ValveResult<()>;
-}
-
-impl<B: OnSlave> HotBody for B {
-    #[inline(always)]
-    fn run(self, component: &mut Component) -> ValveResult<()> {
-        self.on(&mut component.slave)
-    }
-
-    #[inline(always)]
-    fn run_usual(self, slave: &mut Slave) -> bool {
-        self.on(slave).is_ok()
-    }
+/// [`guarded`] for a body that answers with a status itself (and logs its own refusals).
+pub fn guard(
+    c: fmi2Component,
+    call: Call,
+    body: impl FnOnce(&mut Component) -> fmi2Status,
+) -> fmi2Status {
+    guarded(c, call, |component| Ok(body(component)))
 }
 
 /// An FMI 3.0 function that has no place in the core's call table (the types the valve has no
@@ -300,91 +248,6 @@ pub fn unsupported_call(c: fmi2Component, function: &'static str, why: &'static 
     })
 }
 
-/// A hot entry point (get, set, step): [`guarded`]'s checks and the body's usual case,
-/// arranged so that the successful call makes no call of its own and every other way out is a
-/// tail call. A declined or refused call has changed nothing (every check comes before the
-/// first change), so the same body simply runs again in full through [`guarded`], out of line,
-/// which does the rarer cases and writes the refusals' messages: one code path, and the hot one
-/// never carries a refusal's payload.
-#[inline(always)]
-pub fn hot_path(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
-    hot_path_else(c, call, body, || in_full(c, call, body))
-}
-
-/// [`hot_path`] with the way out of line given: `in_full` runs the same body in full (a C
-/// function that takes the call's own arguments, for the one-value calls: it cannot unwind and
-/// needs nothing stored, so it is reached by a jump).
-#[inline(always)]
-pub fn hot_path_else(
-    c: fmi2Component,
-    call: Call,
-    body: impl HotBody,
-    in_full: impl FnOnce() -> fmi2Status,
-) -> fmi2Status {
-    // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
-    if let Some(component) = unsafe { Component::from_raw(c) }
-        && component.slave.require(call).is_ok()
-        && let Some(status) = usual_case(component, call, body)
-    {
-        return status;
-    }
-    in_full()
-}
-
-/// The usual case of `body` under the panic guard: the status when it was done (or panicked),
-/// `None` when it declined. The call's name is only for messages, so it is recorded on the way
-/// that writes one; the usual case has the valve alone, so it cannot have queued a message.
-#[inline(always)]
-fn usual_case(component: &mut Component, call: Call, body: impl HotBody) -> Option<fmi2Status> {
-    match catch_unwind(AssertUnwindSafe(|| body.run_usual(&mut component.slave))) {
-        Ok(true) => Some(fmi2Status_fmi2OK),
-        Ok(false) => None,
-        Err(panic) => {
-            component.call = call;
-            Some(finish(component, Err(panic)))
-        }
-    }
-}
-
-/// A step: `plain`'s usual case on the hot path, else in full, out of line: `logged` when the
-/// instance logs step events (the logging body calls a formatter per event and needs the
-/// logger), `plain` otherwise. The usual step asks nothing of the call sequence or the logger:
-/// the last full call settled both (`Slave::settle_usual_step`).
-#[inline(always)]
-pub fn unless_logging_events(
-    c: fmi2Component,
-    plain: impl HotBody,
-    logged: impl HotBody,
-) -> fmi2Status {
-    // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
-    if let Some(component) = unsafe { Component::from_raw(c) } {
-        if let Some(status) = usual_case(component, Call::DoStep, plain) {
-            return status;
-        }
-        if component.logger.events_enabled() {
-            return step_in_full(c, logged);
-        }
-    }
-    step_in_full(c, plain)
-}
-
-/// [`in_full`] for a step, as a C function: it cannot unwind (its panics are caught inside), so
-/// the hot step reaches it by a jump and keeps no frame of its own.
-#[inline(never)]
-extern "C" fn step_in_full<B: HotBody>(c: fmi2Component, body: B) -> fmi2Status {
-    in_full(c, Call::DoStep, body)
-}
-
-/// The call of [`hot_path`] that its usual case declined (or NULL, or out of sequence), run in
-/// full: it does the rarer case or says why not.
-#[inline(never)]
-pub fn in_full(c: fmi2Component, call: Call, body: impl HotBody) -> fmi2Status {
-    guarded(c, call, |component| {
-        body.run(component)?;
-        Ok(fmi2Status_fmi2OK)
-    })
-}
-
 /// The end of a call that refused, panicked or logged: the message is written, the instance
 /// moves to Error or Fatal, and the queued messages go to the master's logger once the call
 /// is done with the instance (so a logger that calls back into the FMU finds it free).
@@ -408,8 +271,7 @@ fn finish(
                 fmi2Status_fmi2Fatal
             }
         };
-        // Before the messages go: a logger may call back into the instance.
-        component.settle();
+        // After the call is done with the instance: a logger may call back into it.
         if let Some(outbox) = component.logger.outbox() {
             outbox.deliver();
         }
@@ -443,64 +305,5 @@ pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     } else {
         // SAFETY: non-null, and the caller promises n writable elements.
         Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
-    }
-}
-
-/// Whether two arrays of `n` elements may be made from these pointers: any when `n` is 0, else
-/// neither NULL and `n` a possible size. One set of tests for both arrays, as every get and
-/// set asks this.
-#[inline(always)]
-fn pair_possible<In, Out>(vrs: *const In, values: *const Out, n: usize) -> bool {
-    let largest = size_of::<In>().max(size_of::<Out>()).max(1);
-    n == 0 || !(vrs.is_null() || values.is_null() || n > isize::MAX as usize / largest)
-}
-
-/// The arrays of a set call; `None` for NULL pointers or an impossible size.
-///
-/// # Safety
-/// Non-null pointers must point to `n` valid elements.
-#[inline(always)]
-pub unsafe fn arrays<'a, In, Out>(
-    vrs: *const In,
-    values: *const Out,
-    n: usize,
-) -> Option<(&'a [In], &'a [Out])> {
-    if !pair_possible(vrs, values, n) {
-        None
-    } else if n == 0 {
-        Some((&[], &[]))
-    } else {
-        // SAFETY: non-null, and the caller promises n valid elements each.
-        Some(unsafe {
-            (
-                std::slice::from_raw_parts(vrs, n),
-                std::slice::from_raw_parts(values, n),
-            )
-        })
-    }
-}
-
-/// The arrays of a get call; `None` for NULL pointers or an impossible size.
-///
-/// # Safety
-/// Non-null pointers must point to `n` valid elements, those of `values` writable.
-#[inline(always)]
-pub unsafe fn arrays_mut<'a, In, Out>(
-    vrs: *const In,
-    values: *mut Out,
-    n: usize,
-) -> Option<(&'a [In], &'a mut [Out])> {
-    if !pair_possible(vrs, values, n) {
-        None
-    } else if n == 0 {
-        Some((&[], &mut []))
-    } else {
-        // SAFETY: non-null, and the caller promises n valid (writable) elements each.
-        Some(unsafe {
-            (
-                std::slice::from_raw_parts(vrs, n),
-                std::slice::from_raw_parts_mut(values, n),
-            )
-        })
     }
 }

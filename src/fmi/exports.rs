@@ -10,14 +10,11 @@ use fmi_sys::fmi2::{
     fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, fmi2ValueReference,
 };
 
-use super::component::{
-    Component, HotBody, guard, hot_path, in_full, slice, unless_logging_events,
-};
+use super::component::{Component, guard, guarded, slice};
 use super::logger::{Callback, Logger, c_string};
 use super::names::{FmiVersion, fmi2_name};
-use super::one_value::{GetOne, SetOne, get_set_pair, one_or_several};
-use super::several_values::Several;
 use super::states;
+use super::values::{self, Arrays};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::{Slave, StepEvent};
 use crate::state_machine::{Call, Interface};
@@ -223,12 +220,10 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// The FMI 2.0 get or set entry point of one type (see [`get_set_pair`]): check the arrays,
-/// call the slave with the C arrays themselves (no copy, no allocation: masters make these
-/// calls every step).
+/// The FMI 2.0 get (`*mut`) or set (`*const`) entry point of one type: the arrays as the C
+/// call gives them (no copy: masters make these calls every step), then the slave's accessor.
 macro_rules! values_entry {
-    ($name:ident, $values:ty, $call:expr, $one:ident, $field:ident,
-     $access:path, $usual:expr) => {
+    ($name:ident, $direction:ident, $values:ty, $call:expr, $access:expr) => {
         /// # Safety
         /// Arrays of `nvr` elements, or NULL when `nvr` is 0.
         #[unsafe(no_mangle)]
@@ -238,91 +233,59 @@ macro_rules! values_entry {
             nvr: usize,
             value: $values,
         ) -> fmi2Status {
-            #[inline(always)]
-            fn one(vr: *const fmi2ValueReference, value: $values) -> impl HotBody {
-                $one {
-                    vr,
-                    value,
-                    values: 1,
-                    null: "vr or value",
-                    $field: $access,
-                    usual: $usual,
-                }
-            }
-            /// The call of one value in full, out of line.
-            #[inline(never)]
-            extern "C" fn one_in_full(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                value: $values,
-            ) -> fmi2Status {
-                in_full(c, $call, one(vr, value))
-            }
-            /// The call of several values, out of line.
-            #[inline(never)]
-            extern "C" fn several(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: $values,
-            ) -> fmi2Status {
-                let several = Several {
-                    vr,
-                    nvr,
-                    value,
-                    values: nvr,
-                    null: "vr or value",
-                    access: $access,
-                };
-                hot_path(c, $call, several)
-            }
-            one_or_several(
-                c,
-                $call,
+            let arrays = Arrays {
+                vr,
                 nvr,
-                one(vr, value),
-                || several(c, vr, nvr, value),
-                || one_in_full(c, vr, value),
-            )
+                value,
+                values: nvr,
+                null: "vr or value",
+            };
+            values::$direction(c, $call, arrays, $access)
         }
     };
 }
 
-get_set_pair!(
-    values_entry,
+values_entry!(
     fmi2GetReal,
-    fmi2SetReal,
-    fmi2Real,
+    get,
+    *mut fmi2Real,
     Call::GetReal,
+    Slave::get_reals
+);
+values_entry!(
+    fmi2SetReal,
+    set,
+    *const fmi2Real,
     Call::SetReal,
-    Slave::get_reals,
-    Slave::set_reals,
-    Slave::usual_real,
-    Slave::usual_set_real
+    Slave::set_reals
 );
-get_set_pair!(
-    values_entry,
+values_entry!(
     fmi2GetInteger,
-    fmi2SetInteger,
-    fmi2Integer,
+    get,
+    *mut fmi2Integer,
     Call::GetInteger,
-    Call::SetInteger,
-    Slave::get_integers,
-    Slave::set_integers,
-    Slave::no_usual,
-    Slave::no_usual_set
+    Slave::get_integers
 );
-get_set_pair!(
-    values_entry,
+values_entry!(
+    fmi2SetInteger,
+    set,
+    *const fmi2Integer,
+    Call::SetInteger,
+    Slave::set_integers
+);
+values_entry!(
     fmi2GetBoolean,
-    fmi2SetBoolean,
-    fmi2Boolean,
+    get,
+    *mut fmi2Boolean,
     Call::GetBoolean,
+    get_c_booleans
+);
+values_entry!(
+    fmi2SetBoolean,
+    set,
+    *const fmi2Boolean,
     Call::SetBoolean,
-    get_c_booleans,
-    set_c_booleans,
-    |slave: &Slave, vr| slave.usual_boolean(vr).map(c_int::from),
-    Slave::no_usual_set
+    set_c_booleans
 );
 
 /// fmi2Boolean is a C int; the slave speaks `bool`. Outputs are written only on success.
@@ -521,45 +484,21 @@ pub unsafe extern "C" fn fmi2DoStep(
     communication_step_size: fmi2Real,
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
-    #[derive(Clone, Copy)]
-    struct Step {
-        t: f64,
-        h: f64,
-    }
-    impl HotBody for Step {
-        /// The step without event logging: it calls nothing per sample.
-        #[inline(always)]
-        fn run(self, component: &mut Component) -> ValveResult<()> {
-            component.slave.do_step(self.t, self.h, |_| {})
-        }
-
-        #[inline(always)]
-        fn run_usual(self, slave: &mut Slave) -> bool {
-            slave.usual_step(self.t, self.h)
-        }
-    }
-    /// The step that logs its events: no usual case (it needs the logger), so always in full.
-    #[derive(Clone, Copy)]
-    struct LoggedStep(Step);
-    impl HotBody for LoggedStep {
-        #[inline(always)]
-        fn run(self, component: &mut Component) -> ValveResult<()> {
-            let logger = &component.logger;
+    let (t, h) = (current_communication_point, communication_step_size);
+    guarded(c, Call::DoStep, |component| {
+        let logger = &component.logger;
+        if logger.events_enabled() {
             component
                 .slave
-                .do_step(self.0.t, self.0.h, |event| log_step_event(logger, event))
+                .do_step(t, h, |event| log_step_event(logger, event))?;
+        } else {
+            component.slave.do_step(t, h, |_| {})?;
         }
-    }
-    let step = Step {
-        t: current_communication_point,
-        h: communication_step_size,
-    };
-    unless_logging_events(c, step, LoggedStep(step))
+        Ok(fmi2Status_fmi2OK)
+    })
 }
 
-/// Logs a step event: out of line, so that a step's hot path carries no formatting.
-#[cold]
-#[inline(never)]
+/// Logs a step event.
 pub(super) fn log_step_event(logger: &Logger, event: StepEvent) {
     logger.event(&describe(event));
 }

@@ -8,6 +8,5 @@ mod fmi3;
 mod logger;
 mod model_exchange;
 mod names;
-mod one_value;
-mod several_values;
 mod states;
+mod values;

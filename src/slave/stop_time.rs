@@ -36,7 +36,6 @@ impl StopTime {
     }
 
     /// A finite end no later than the stop time (within its tolerance); false for NaN.
-    #[inline(always)]
     pub fn admits(&self, end: f64) -> bool {
         end <= self.latest_end
     }

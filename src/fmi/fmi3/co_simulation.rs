@@ -4,13 +4,14 @@
 //! FMU does not provide), and reports no event.
 
 use fmi_sys::fmi3::{
-    fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Int32, fmi3Status, fmi3ValueReference,
+    fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Int32, fmi3Status, fmi3Status_fmi3OK,
+    fmi3ValueReference,
 };
 
-use crate::fmi::component::{Component, HotBody, unless_logging_events, unsupported_call};
+use crate::fmi::component::{guarded, unsupported_call};
 use crate::fmi::exports::log_step_event;
-use crate::refusal::{Refusal, ValveResult};
-use crate::slave::{Slave, StepEvent};
+use crate::refusal::Refusal;
+use crate::state_machine::Call;
 
 /// # Safety
 /// `instance` is NULL or an instance of this FMU; the out-pointers are writable.
@@ -25,96 +26,36 @@ pub unsafe extern "C" fn fmi3DoStep(
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
-    #[derive(Clone, Copy)]
-    struct Step {
-        t: f64,
-        h: f64,
-        event_handling_needed: *mut fmi3Boolean,
-        terminate_simulation: *mut fmi3Boolean,
-        early_return: *mut fmi3Boolean,
-        last_successful_time: *mut fmi3Float64,
-    }
-    /// The out-arguments, as the master passes them (NULL or writable).
-    type Outputs<'a> = (&'a mut bool, &'a mut bool, &'a mut bool, &'a mut f64);
-    impl Step {
-        /// The out-arguments, checked before the step, so that a refusal changes nothing.
-        #[inline(always)]
-        fn outputs<'a>(self) -> Option<Outputs<'a>> {
-            // SAFETY: NULL or writable, as the master passes them.
-            let (Some(event), Some(terminate), Some(early), Some(last)) = (unsafe {
-                (
-                    self.event_handling_needed.as_mut(),
-                    self.terminate_simulation.as_mut(),
-                    self.early_return.as_mut(),
-                    self.last_successful_time.as_mut(),
-                )
-            }) else {
-                return None;
-            };
-            Some((event, terminate, early, last))
+    let (t, h) = (current_communication_point, communication_step_size);
+    guarded(instance, Call::DoStep, |component| {
+        // SAFETY: NULL or writable, as the master passes them; checked before the step, so
+        // that a refusal changes nothing.
+        let (Some(event), Some(terminate), Some(early), Some(last)) = (unsafe {
+            (
+                event_handling_needed.as_mut(),
+                terminate_simulation.as_mut(),
+                early_return.as_mut(),
+                last_successful_time.as_mut(),
+            )
+        }) else {
+            return Err(Refusal::NullArgument {
+                what: "eventHandlingNeeded, terminateSimulation, earlyReturn or \
+                       lastSuccessfulTime",
+            });
+        };
+        let logger = &component.logger;
+        if logger.events_enabled() {
+            component
+                .slave
+                .do_step(t, h, |event| log_step_event(logger, event))?;
+        } else {
+            component.slave.do_step(t, h, |_| {})?;
         }
-
-        /// The step in full, `on_event` hearing of its events.
-        #[inline(always)]
-        fn run_with(self, slave: &mut Slave, on_event: impl FnMut(StepEvent)) -> ValveResult<()> {
-            let Some(outputs) = self.outputs() else {
-                return Err(Refusal::NullArgument {
-                    what: "eventHandlingNeeded, terminateSimulation, earlyReturn or \
-                           lastSuccessfulTime",
-                });
-            };
-            slave.do_step(self.t, self.h, on_event)?;
-            report(outputs, slave.time());
-            Ok(())
-        }
-    }
-    /// A step done: no event, no early return, and the time it reached.
-    #[inline(always)]
-    fn report((event, terminate, early, last): Outputs<'_>, time: f64) {
-        *event = false;
-        *terminate = false;
-        *early = false;
-        *last = time;
-    }
-    impl HotBody for Step {
-        /// The step without event logging: it calls nothing per sample.
-        #[inline(always)]
-        fn run(self, component: &mut Component) -> ValveResult<()> {
-            self.run_with(&mut component.slave, |_| {})
-        }
-
-        #[inline(always)]
-        fn run_usual(self, slave: &mut Slave) -> bool {
-            let Some(outputs) = self.outputs() else {
-                return false;
-            };
-            if !slave.usual_step(self.t, self.h) {
-                return false;
-            }
-            report(outputs, slave.time());
-            true
-        }
-    }
-    /// The step that logs its events: no usual case (it needs the logger), so always in full.
-    #[derive(Clone, Copy)]
-    struct LoggedStep(Step);
-    impl HotBody for LoggedStep {
-        #[inline(always)]
-        fn run(self, component: &mut Component) -> ValveResult<()> {
-            let logger = &component.logger;
-            self.0
-                .run_with(&mut component.slave, |event| log_step_event(logger, event))
-        }
-    }
-    let step = Step {
-        t: current_communication_point,
-        h: communication_step_size,
-        event_handling_needed,
-        terminate_simulation,
-        early_return,
-        last_successful_time,
-    };
-    unless_logging_events(instance, step, LoggedStep(step))
+        // A step done: no event, no early return, and the time it reached.
+        (*event, *terminate, *early) = (false, false, false);
+        *last = component.slave.time();
+        Ok(fmi3Status_fmi3OK)
+    })
 }
 
 /// Step Mode is entered from Co-Simulation Event Mode, which this FMU does not have (after

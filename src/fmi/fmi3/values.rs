@@ -8,9 +8,8 @@ use fmi_sys::fmi3::{
     fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3ValueReference,
 };
 
-use crate::fmi::component::{HotBody, hot_path, in_full, outside_the_table};
-use crate::fmi::one_value::{GetOne, SetOne, get_set_pair, one_or_several};
-use crate::fmi::several_values::Several;
+use crate::fmi::component::outside_the_table;
+use crate::fmi::values::{self, Arrays};
 use crate::refusal::{Refusal, ValveResult};
 use crate::slave::Slave;
 use crate::state_machine::Call;
@@ -19,7 +18,6 @@ use crate::variables::vr;
 /// The FMI 3.0 Float64 setter: the Reals, and time, which is not settable. Time is not in the
 /// core's table, so setting it is refused there as an unknown reference; only then is the
 /// refusal told more exactly (on the failing path alone, so a good call pays nothing for it).
-#[inline(always)]
 fn set_float64s(slave: &mut Slave, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
     slave
         .set_reals(vrs, values)
@@ -31,11 +29,12 @@ fn set_float64s(slave: &mut Slave, vrs: &[u32], values: &[f64]) -> ValveResult<(
 
 /// The FMI 3.0 get or set entry point of one type on the core's accessors, on the hot path
 /// (see [`get_set_pair`]).
+/// The FMI 3.0 get (`*mut`) or set (`*const`) entry point of one type: the arrays as the C
+/// call gives them, then the slave's accessor.
 macro_rules! values_entry {
-    ($name:ident, $values:ty, $call:expr, $one:ident, $field:ident,
-     $access:path, $usual:expr) => {
+    ($name:ident, $direction:ident, $values:ty, $call:expr, $access:expr) => {
         /// # Safety
-        /// Arrays of `n_value_references` and `n_values` elements, or NULL when empty.
+        /// Arrays of the given lengths, or NULL when they are 0.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(
             instance: fmi3Instance,
@@ -44,105 +43,61 @@ macro_rules! values_entry {
             values: $values,
             n_values: usize,
         ) -> fmi3Status {
-            #[inline(always)]
-            fn one(vr: *const fmi3ValueReference, value: $values, values: usize) -> impl HotBody {
-                $one {
-                    vr,
-                    value,
-                    values,
-                    null: "valueReferences or values",
-                    $field: $access,
-                    usual: $usual,
-                }
-            }
-            /// The call of one value in full, out of line.
-            #[inline(never)]
-            extern "C" fn one_in_full(
-                instance: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                value: $values,
-                values: usize,
-            ) -> fmi3Status {
-                in_full(instance, $call, one(vr, value, values))
-            }
-            /// The call of several values, out of line.
-            #[inline(never)]
-            extern "C" fn several(
-                instance: fmi3Instance,
-                vr: *const fmi3ValueReference,
-                nvr: usize,
-                value: $values,
-                n_values: usize,
-            ) -> fmi3Status {
-                let several = Several {
-                    vr,
-                    nvr,
-                    value,
-                    values: n_values,
-                    null: "valueReferences or values",
-                    access: $access,
-                };
-                hot_path(instance, $call, several)
-            }
-            one_or_several(
-                instance,
-                $call,
-                n_value_references,
-                one(value_references, values, n_values),
-                || {
-                    several(
-                        instance,
-                        value_references,
-                        n_value_references,
-                        values,
-                        n_values,
-                    )
-                },
-                || one_in_full(instance, value_references, values, n_values),
-            )
+            let arrays = Arrays {
+                vr: value_references,
+                nvr: n_value_references,
+                value: values,
+                values: n_values,
+                null: "valueReferences or values",
+            };
+            values::$direction(instance, $call, arrays, $access)
         }
     };
 }
 
-get_set_pair!(
-    values_entry,
+values_entry!(
     fmi3GetFloat64,
-    fmi3SetFloat64,
-    fmi3Float64,
+    get,
+    *mut fmi3Float64,
     Call::GetReal,
+    Slave::get_reals_and_time
+);
+values_entry!(
+    fmi3SetFloat64,
+    set,
+    *const fmi3Float64,
     Call::SetReal,
-    Slave::get_reals_and_time,
-    set_float64s,
-    Slave::usual_real,
-    Slave::usual_set_real
+    set_float64s
 );
-get_set_pair!(
-    values_entry,
+values_entry!(
     fmi3GetInt32,
-    fmi3SetInt32,
-    fmi3Int32,
+    get,
+    *mut fmi3Int32,
     Call::GetInteger,
-    Call::SetInteger,
-    Slave::get_integers,
-    Slave::set_integers,
-    Slave::no_usual,
-    Slave::no_usual_set
+    Slave::get_integers
 );
-get_set_pair!(
-    values_entry,
+values_entry!(
+    fmi3SetInt32,
+    set,
+    *const fmi3Int32,
+    Call::SetInteger,
+    Slave::set_integers
+);
+values_entry!(
     fmi3GetBoolean,
-    fmi3SetBoolean,
-    fmi3Boolean,
+    get,
+    *mut fmi3Boolean,
     Call::GetBoolean,
+    Slave::get_booleans
+);
+values_entry!(
+    fmi3SetBoolean,
+    set,
+    *const fmi3Boolean,
     Call::SetBoolean,
-    Slave::get_booleans,
-    Slave::set_booleans,
-    Slave::usual_boolean,
-    Slave::no_usual_set
+    Slave::set_booleans
 );
 
-/// A get or set of a type without variables: an empty request succeeds; otherwise the first
-/// value reference is unknown.
 fn no_variables(
     instance: fmi3Instance,
     function: &'static str,

@@ -35,7 +35,7 @@ impl StictionModel for Choudhury {
         }
     }
 
-    #[inline(always)]
+    #[inline]
     fn sample(&mut self, friction: &Friction, op: f64) -> Output {
         let fd = friction.fd();
         let u = clamp_travel(op);

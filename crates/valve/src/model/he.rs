@@ -27,7 +27,7 @@ impl StictionModel for He {
         }
     }
 
-    #[inline(always)]
+    #[inline]
     fn sample(&mut self, friction: &Friction, op: f64) -> Output {
         let cum = self.u_r + (op - self.u_prev);
         self.stuck = cum.abs() <= friction.fs();

@@ -34,7 +34,7 @@ impl StictionModel for Kano {
         }
     }
 
-    #[inline(always)]
+    #[inline]
     fn sample(&mut self, friction: &Friction, op: f64) -> Output {
         let fd = friction.fd();
         let u = clamp_travel(op);

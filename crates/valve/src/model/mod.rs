@@ -270,14 +270,17 @@ impl Valve {
         with_model!(self, model => each(model, friction, ops, mv, stuck))
     }
 
-    #[inline(always)]
+    /// One sample: the default model inline, by one compare of the tag; the others out of line.
+    #[inline]
     pub fn sample(&mut self, friction: &Friction, op: f64) -> Output {
-        // The default model by one compare of the tag, the others by the jump table.
         if let Self::Revised(model) = self {
             return model.sample(friction, op);
         }
-        // Without it LLVM folds the compare back into the jump table.
-        std::hint::cold_path();
+        self.sample_other(friction, op)
+    }
+
+    #[inline(never)]
+    fn sample_other(&mut self, friction: &Friction, op: f64) -> Output {
         with_model!(self, model => model.sample(friction, op))
     }
 

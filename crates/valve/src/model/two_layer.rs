@@ -27,7 +27,7 @@ impl StictionModel for TwoLayer {
         }
     }
 
-    #[inline(always)]
+    #[inline]
     fn sample(&mut self, friction: &Friction, op: f64) -> Output {
         let (fs, fd) = (friction.fs(), friction.fd());
         let u = clamp_travel(op);

@@ -1,0 +1,72 @@
+//! Get and set calls of any count, for both FMI versions: the counts and arrays checked, then
+//! the instance's accessor, on the one guarded path.
+
+use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2OK};
+
+use super::component::{guarded, slice, slice_mut};
+use crate::refusal::{Refusal, ValveResult};
+use crate::slave::Slave;
+use crate::state_machine::Call;
+
+/// The C arguments of a get or set: `nvr` references at `vr`, `values` at `value` (FMI 3.0
+/// passes the count of values; FMI 2.0's is `nvr`), and how a message names the arrays.
+pub struct Arrays<V> {
+    pub vr: *const u32,
+    pub nvr: usize,
+    pub value: V,
+    pub values: usize,
+    pub null: &'static str,
+}
+
+impl<V> Arrays<V> {
+    fn counts_agree(&self) -> ValveResult<()> {
+        if self.values == self.nvr {
+            Ok(())
+        } else {
+            Err(Refusal::ValueCount {
+                vrs: self.nvr,
+                values: self.values,
+            })
+        }
+    }
+}
+
+/// A get: `read` fills the values of the references.
+pub fn get<T>(
+    c: fmi2Component,
+    call: Call,
+    arrays: Arrays<*mut T>,
+    read: impl FnOnce(&Slave, &[u32], &mut [T]) -> ValveResult<()>,
+) -> fmi2Status {
+    guarded(c, call, |component| {
+        arrays.counts_agree()?;
+        // SAFETY: the master passes arrays of nvr elements (or NULL, refused here).
+        let (Some(vrs), Some(out)) = (unsafe { slice(arrays.vr, arrays.nvr) }, unsafe {
+            slice_mut(arrays.value, arrays.nvr)
+        }) else {
+            return Err(Refusal::NullArgument { what: arrays.null });
+        };
+        read(&component.slave, vrs, out)?;
+        Ok(fmi2Status_fmi2OK)
+    })
+}
+
+/// A set: `write` takes the values of the references (all or nothing).
+pub fn set<T>(
+    c: fmi2Component,
+    call: Call,
+    arrays: Arrays<*const T>,
+    write: impl FnOnce(&mut Slave, &[u32], &[T]) -> ValveResult<()>,
+) -> fmi2Status {
+    guarded(c, call, |component| {
+        arrays.counts_agree()?;
+        // SAFETY: the master passes arrays of nvr elements (or NULL, refused here).
+        let (Some(vrs), Some(input)) = (unsafe { slice(arrays.vr, arrays.nvr) }, unsafe {
+            slice(arrays.value, arrays.nvr)
+        }) else {
+            return Err(Refusal::NullArgument { what: arrays.null });
+        };
+        write(&mut component.slave, vrs, input)?;
+        Ok(fmi2Status_fmi2OK)
+    })
+}

@@ -185,6 +185,17 @@ pub(crate) struct UnitDefinitions {
 pub(crate) struct Unit {
     #[serde(rename = "@name")]
     name: &'static str,
+    #[serde(rename = "BaseUnit")]
+    base_unit: BaseUnit,
+}
+
+/// The unit's relation to SI (the same element in FMI 2.0 and FMI 3.0).
+#[derive(Serialize)]
+pub(crate) struct BaseUnit {
+    #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
+    s: Option<i32>,
+    #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
+    factor: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -321,7 +332,20 @@ pub(crate) fn unit_definitions() -> UnitDefinitions {
     UnitDefinitions {
         units: variables::units()
             .into_iter()
-            .map(|name| Unit { name })
+            .map(|name| {
+                // Every unit of the table has a base unit (a test reads them back).
+                let base = variables::base_unit(name).unwrap_or(variables::BaseUnit {
+                    s: None,
+                    factor: None,
+                });
+                Unit {
+                    name,
+                    base_unit: BaseUnit {
+                        s: base.s,
+                        factor: base.factor,
+                    },
+                }
+            })
             .collect(),
     }
 }

@@ -221,6 +221,30 @@ pub const INDEPENDENT: Variable = Variable {
 };
 
 /// The units the table uses, each once, in order of first use.
+/// Each unit's relation to SI, as `<BaseUnit>` declares it: the exponent of the second, and
+/// the factor to the base unit. `%` is percent of the valve's travel: dimensionless, and
+/// 1 % is 0.01 of the travel (factor 0.01, no exponent), so a tool that converts to SI reads
+/// a fraction of the travel.
+pub struct BaseUnit {
+    pub s: Option<i32>,
+    pub factor: Option<f64>,
+}
+
+/// The base unit of every unit the table uses (a test checks that none is missing).
+pub fn base_unit(unit: &str) -> Option<BaseUnit> {
+    match unit {
+        "s" => Some(BaseUnit {
+            s: Some(1),
+            factor: None,
+        }),
+        "%" => Some(BaseUnit {
+            s: None,
+            factor: Some(0.01),
+        }),
+        _ => None,
+    }
+}
+
 pub fn units() -> Vec<&'static str> {
     let mut units: Vec<&'static str> = Vec::new();
     for unit in VARIABLES.iter().filter_map(|v| v.unit) {

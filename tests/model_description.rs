@@ -103,6 +103,21 @@ fn structure_units_and_categories_are_consistent() {
             );
         }
     }
+    // Each unit relates to SI: the second is s = 1, percent of travel a factor of 0.01.
+    let base: Vec<(Option<&str>, Option<&str>)> =
+        all(&els, "fmiModelDescription/UnitDefinitions/Unit/BaseUnit")
+            .iter()
+            .map(|b| (b.get("s"), b.get("factor")))
+            .collect();
+    let expected: Vec<(Option<&str>, Option<&str>)> = units
+        .iter()
+        .map(|&u| match u {
+            "s" => (Some("1"), None),
+            "%" => (None, Some("0.01")),
+            other => panic!("unit {other} has no base unit in the test"),
+        })
+        .collect();
+    assert_eq!(base, expected);
     let categories: Vec<&str> = all(&els, "fmiModelDescription/LogCategories/Category")
         .iter()
         .filter_map(|c| c.get("name"))

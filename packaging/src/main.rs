@@ -1,8 +1,9 @@
 //! `cargo run --release -p packaging`: builds the FMU library for every platform of
 //! [`platforms::PLATFORMS`] (or those `STICTION_PLATFORMS` names: `host`, or folder names
 //! separated by commas), writes `modelDescription.xml` from the variable table, and zips
-//! `target/fmu/StictionValve.fmu` with the libraries, `documentation/index.html` and the
-//! `model.png` icon. It also writes `target/fmu/platforms.json`, the table the tests read.
+//! `target/fmu/StictionValve.fmu` with the libraries, `documentation/index.html`, the licence
+//! texts in `documentation/licenses/` and the icon (`model.png`; FMI 3.0:
+//! `terminalsAndIcons/icon.png`). It also writes `target/fmu/platforms.json`, the table the tests read.
 //!
 //! `-- --panic-probe` instead builds, for every platform that runs here, a test library with
 //! the `panic-probe` feature into `target/panic-probe/<folder>/` (never into an FMU).
@@ -71,6 +72,12 @@ fn panic_probes(root: &Path, target: &Path) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
+/// The licence texts of `license="MIT OR Apache-2.0"`, from the repository's root.
+const LICENSES: [(&str, &str); 2] = [
+    ("LICENSE-MIT.txt", include_str!("../../LICENSE-MIT")),
+    ("LICENSE-APACHE.txt", include_str!("../../LICENSE-APACHE")),
+];
+
 /// One FMU archive: the model description, the binaries at their paths, the documentation and
 /// the icon; every entry carries the commit's time, so the same commit gives the same archive.
 fn write_fmu(
@@ -79,6 +86,7 @@ fn write_fmu(
     binaries: &[(String, &[u8])],
     generated: &generated_at::UtcTime,
     points: &[(f64, f64)],
+    icon_path: &str,
 ) -> Result<(), Box<dyn Error>> {
     let mut zip = zip::ZipWriter::new(fs::File::create(path)?);
     let options = SimpleFileOptions::default()
@@ -93,7 +101,12 @@ fn write_fmu(
     }
     zip.start_file("documentation/index.html", options)?;
     zip.write_all(documentation::index_html(points, guid()).as_bytes())?;
-    zip.start_file("model.png", options)?;
+    // license="MIT OR Apache-2.0": the texts where the standard recommends them.
+    for (name, text) in LICENSES {
+        zip.start_file(format!("documentation/licenses/{name}"), options)?;
+        zip.write_all(text.as_bytes())?;
+    }
+    zip.start_file(icon_path, options)?;
     zip.write_all(&icon::model_png(points)?)?;
     zip.finish()?;
     Ok(())
@@ -138,7 +151,15 @@ fn main() -> Result<(), Box<dyn Error>> {
         })
         .collect::<Vec<_>>();
     let fmu_path = fmu_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
-    write_fmu(&fmu_path, &xml, &fmi2_binaries, &generated, &points)?;
+    // The icon where each version puts it: FMI 2.0 at the root, FMI 3.0 in terminalsAndIcons/.
+    write_fmu(
+        &fmu_path,
+        &xml,
+        &fmi2_binaries,
+        &generated,
+        &points,
+        "model.png",
+    )?;
     fs::write(fmu_dir.join("modelDescription.xml"), &xml)?;
     // FMI 3.0: the same binaries, one folder per architecture (platform tuple).
     let xml3 = description3::model_description_xml(&generated.xml_date_time())?;
@@ -159,7 +180,14 @@ fn main() -> Result<(), Box<dyn Error>> {
         })
         .collect::<Vec<_>>();
     let fmu3_path = fmu_dir.join("fmi3").join(format!("{MODEL_IDENTIFIER}.fmu"));
-    write_fmu(&fmu3_path, &xml3, &fmi3_binaries, &generated, &points)?;
+    write_fmu(
+        &fmu3_path,
+        &xml3,
+        &fmi3_binaries,
+        &generated,
+        &points,
+        "terminalsAndIcons/icon.png",
+    )?;
     fs::write(fmu_dir.join("fmi3").join("modelDescription.xml"), &xml3)?;
     let table = serde_json::json!({
         "model_identifier": MODEL_IDENTIFIER,

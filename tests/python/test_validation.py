@@ -6,6 +6,8 @@ import sys
 import zipfile
 from pathlib import Path
 
+import pytest
+
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
@@ -82,3 +84,22 @@ def test_fmutool_finds_it_compliant(fmu):
     assert "No semantic error" in output, output
     assert not [line for line in output.splitlines()
                 if line.startswith(("ERROR", "WARNING"))], output
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_archive_conventions_of_each_version(fmu, fmu3, version):
+    # The icon where each version puts it, the licence texts of license="MIT OR Apache-2.0"
+    # in documentation/licenses/, and units related to SI.
+    archive = zipfile.ZipFile(fmu if version == 2 else fmu3)
+    names = set(archive.namelist())
+    icon, elsewhere = (("model.png", "terminalsAndIcons/icon.png") if version == 2
+                       else ("terminalsAndIcons/icon.png", "model.png"))
+    assert icon in names and elsewhere not in names
+    assert archive.read(icon).startswith(b"\x89PNG\r\n\x1a\n")
+    root = Path(__file__).resolve().parents[2]
+    for name in ("LICENSE-MIT", "LICENSE-APACHE"):
+        assert archive.read(f"documentation/licenses/{name}.txt") == (root / name).read_bytes()
+    assert b"Apache License" in archive.read("documentation/licenses/LICENSE-APACHE.txt")
+    md = read_model_description(str(fmu if version == 2 else fmu3))
+    base = {u.name: (u.baseUnit.s, u.baseUnit.factor) for u in md.unitDefinitions}
+    assert base == {"s": (1, 1.0), "%": (0, 0.01)}, "s is SI; % of travel is 0.01 of it"

@@ -1,9 +1,11 @@
-//! `documentation/index.html`: what the block is, its variables (from the table), its models
-//! with their references, and a phase plot of the stiction signature (inline SVG).
+//! `documentation/index.html`, one page per FMI version: what the block is, its variables
+//! (from the table, with the version's type names; FMI 3.0's `time`), its models with their
+//! references, the archive's binary folders (from the platform table) and a phase plot of the
+//! stiction signature (inline SVG).
 
 use crate::platforms::PLATFORMS;
 use stiction_valve::model::ModelKind;
-use stiction_valve::variables::{Start, VARIABLES};
+use stiction_valve::variables::{Start, VARIABLES, VarType};
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
@@ -52,8 +54,33 @@ fn phase_svg(points: &[(f64, f64)]) -> String {
     svg
 }
 
-pub fn index_html(points: &[(f64, f64)], guid: &str) -> String {
+/// The FMI version a page is for.
+#[derive(Clone, Copy, PartialEq)]
+pub enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+impl Version {
+    fn type_name(self, var_type: VarType) -> &'static str {
+        match (self, var_type) {
+            (Self::Fmi2, VarType::Real) => "Real",
+            (Self::Fmi2, VarType::Integer) => "Integer",
+            (Self::Fmi3, VarType::Real) => "Float64",
+            (Self::Fmi3, VarType::Integer) => "Int32",
+            (_, VarType::Boolean) => "Boolean",
+        }
+    }
+}
+
+pub fn index_html(points: &[(f64, f64)], guid: &str, version: Version) -> String {
     let mut rows = String::new();
+    if version == Version::Fmi3 {
+        rows.push_str(
+            "<tr><td><code>time</code></td><td>independent</td><td>Float64</td><td>s</td>\
+             <td></td><td>the independent variable (value reference 0)</td></tr>\n",
+        );
+    }
     for v in VARIABLES {
         let start = match v.start {
             Some(Start::Real(x)) => format!("{x}"),
@@ -61,27 +88,45 @@ pub fn index_html(points: &[(f64, f64)], guid: &str) -> String {
             None => String::new(),
         };
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             v.name,
             v.causality.as_str(),
-            v.var_type,
+            version.type_name(v.var_type),
             v.unit.unwrap_or(""),
             start,
             escape(v.description)
         ));
     }
-    let platforms: String = PLATFORMS
-        .iter()
-        .map(|p| {
-            let triples: Vec<&str> = p.slices.iter().map(|s| s.triple).collect();
-            format!(
-                "<tr><td><code>binaries/{}</code></td><td>{}</td><td>{}</td></tr>\n",
-                p.folder,
-                triples.join(" + "),
-                p.minimum_os
-            )
-        })
-        .collect();
+    // The folders this version's archive has: FMI 2.0's one per platform (macOS: the universal
+    // file), FMI 3.0's one per platform tuple.
+    let platforms: String = match version {
+        Version::Fmi2 => PLATFORMS
+            .iter()
+            .map(|p| {
+                let triples: Vec<&str> = p.slices.iter().map(|s| s.triple).collect();
+                format!(
+                    "<tr><td><code>binaries/{}</code></td><td>{}</td><td>{}</td></tr>\n",
+                    p.folder,
+                    triples.join(" + "),
+                    p.minimum_os
+                )
+            })
+            .collect(),
+        Version::Fmi3 => PLATFORMS
+            .iter()
+            .flat_map(|p| p.slices.iter().map(move |s| (p, s)))
+            .map(|(p, s)| {
+                format!(
+                    "<tr><td><code>binaries/{}</code></td><td>{}</td><td>{}</td></tr>\n",
+                    s.fmi3_folder, s.triple, p.minimum_os
+                )
+            })
+            .collect(),
+    };
+    let (title, token) = match version {
+        Version::Fmi2 => ("FMI 2.0", "GUID"),
+        Version::Fmi3 => ("FMI 3.0", "instantiation token"),
+    };
     let mut models = String::new();
     for kind in ModelKind::ALL {
         models.push_str(&format!(
@@ -96,9 +141,9 @@ pub fn index_html(points: &[(f64, f64)], guid: &str) -> String {
         "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>StictionValve</title>\
 <style>body{{font-family:sans-serif;max-width:900px;margin:auto;padding:1em}}table{{border-collapse:collapse}}\
 td,th{{border:1px solid #bbb;padding:4px 8px;vertical-align:top}}</style></head><body>\n\
-<h1>StictionValve</h1>\n\
-<p>A sticky control valve as an FMI block, Co-Simulation and Model Exchange in one binary, \
-published as an FMI 2.0 FMU and as an FMI 3.0 FMU with the same binaries and the same valve. \
+<h1>StictionValve ({title})</h1>\n\
+<p>A sticky control valve as an {title} block, Co-Simulation and Model Exchange in one binary \
+(the project publishes an FMI 2.0 and an FMI 3.0 FMU with the same binaries and the same valve). \
 Put it between a controller and a process: the controller output <code>OP</code> goes in, the \
 stem position <code>MV</code> comes out, lagging, sticking and jumping as a valve with stiction \
 does.</p>\n\
@@ -125,7 +170,7 @@ fs &gt;= 0 and |fd| &lt;= fs (fd &lt; 0 when J &gt; S). fs = fd = 0 is an ideal 
 <h2>Platforms</h2>\n<table><tr><th>folder</th><th>built for</th><th>minimum OS</th></tr>\n{platforms}</table>\n\
 <h2>The stiction signature</h2>\n<p>OP-MV phase plot of the revised model, nominal valve \
 (fs = 32.22 %, fd = 26.72 %), OP = 50 + 45 sin(2&pi;t/4 s) sampled every 0.01 s. The dashed line is \
-an ideal valve.</p>\n{}\n<p><small>GUID {guid}</small></p>\n</body></html>\n",
+an ideal valve.</p>\n{}\n<p><small>{token} {guid}</small></p>\n</body></html>\n",
         phase_svg(points)
     )
 }

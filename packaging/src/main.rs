@@ -86,8 +86,12 @@ fn write_fmu(
     binaries: &[(String, &[u8])],
     generated: &generated_at::UtcTime,
     points: &[(f64, f64)],
-    icon_path: &str,
+    version: documentation::Version,
 ) -> Result<(), Box<dyn Error>> {
+    let icon_path = match version {
+        documentation::Version::Fmi2 => "model.png",
+        documentation::Version::Fmi3 => "terminalsAndIcons/icon.png",
+    };
     let mut zip = zip::ZipWriter::new(fs::File::create(path)?);
     let options = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
@@ -100,7 +104,7 @@ fn write_fmu(
         zip.write_all(library)?;
     }
     zip.start_file("documentation/index.html", options)?;
-    zip.write_all(documentation::index_html(points, guid()).as_bytes())?;
+    zip.write_all(documentation::index_html(points, guid(), version).as_bytes())?;
     // license="MIT OR Apache-2.0": the texts where the standard recommends them.
     for (name, text) in LICENSES {
         zip.start_file(format!("documentation/licenses/{name}"), options)?;
@@ -151,14 +155,15 @@ fn main() -> Result<(), Box<dyn Error>> {
         })
         .collect::<Vec<_>>();
     let fmu_path = fmu_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
-    // The icon where each version puts it: FMI 2.0 at the root, FMI 3.0 in terminalsAndIcons/.
+    // Each version its own documentation page and its icon where it puts it (FMI 2.0 at the
+    // root, FMI 3.0 in terminalsAndIcons/).
     write_fmu(
         &fmu_path,
         &xml,
         &fmi2_binaries,
         &generated,
         &points,
-        "model.png",
+        documentation::Version::Fmi2,
     )?;
     fs::write(fmu_dir.join("modelDescription.xml"), &xml)?;
     // FMI 3.0: the same binaries, one folder per architecture (platform tuple).
@@ -186,7 +191,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         &fmi3_binaries,
         &generated,
         &points,
-        "terminalsAndIcons/icon.png",
+        documentation::Version::Fmi3,
     )?;
     fs::write(fmu_dir.join("fmi3").join("modelDescription.xml"), &xml3)?;
     let table = serde_json::json!({

@@ -103,3 +103,23 @@ def test_archive_conventions_of_each_version(fmu, fmu3, version):
     md = read_model_description(str(fmu if version == 2 else fmu3))
     base = {u.name: (u.baseUnit.s, u.baseUnit.factor) for u in md.unitDefinitions}
     assert base == {"s": (1, 1.0), "%": (0, 0.01)}, "s is SI; % of travel is 0.01 of it"
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_each_archive_documents_its_own_version(fmu, fmu3, version):
+    # The page is made from the variable and platform tables for its version: its type names,
+    # FMI 3.0's `time`, and exactly the binary folders the archive has.
+    archive = zipfile.ZipFile(fmu if version == 2 else fmu3)
+    page = archive.read("documentation/index.html").decode()
+    rows = dict(re.findall(r"<tr><td><code>(\w+)</code></td><td>\w+</td><td>(\w+)</td>", page))
+    md = read_model_description(str(fmu if version == 2 else fmu3))
+    declared = {v.name: v.type for v in md.modelVariables}
+    assert rows == declared, (rows, declared)
+    assert ("time" in rows) == (version == 3)
+    folders = set(re.findall(r"<code>binaries/([\w-]+)</code>", page))
+    in_archive = {n.split("/")[1] for n in archive.namelist() if n.startswith("binaries/")}
+    table = platforms.table()
+    every = ({p["folder"] for p in table["platforms"]} if version == 2 else
+             {s["fmi3_folder"] for p in table["platforms"] for s in p["slices"]})
+    assert folders == every and in_archive <= folders
+    assert f"StictionValve (FMI {version}.0)" in page

@@ -102,14 +102,24 @@ pub fn index_html(points: &[(f64, f64)], guid: &str, version: Version) -> String
     let platforms: String = match version {
         Version::Fmi2 => PLATFORMS
             .iter()
-            .map(|p| {
+            .flat_map(|p| {
                 let triples: Vec<&str> = p.slices.iter().map(|s| s.triple).collect();
-                format!(
+                let joined = format!(
                     "<tr><td><code>binaries/{}</code></td><td>{}</td><td>{}</td></tr>\n",
                     p.folder,
                     triples.join(" + "),
                     p.minimum_os
-                )
+                );
+                let alone = p.slices.iter().filter_map(move |s| {
+                    s.fmi2_folder.map(|folder| {
+                        format!(
+                            "<tr><td><code>binaries/{folder}</code></td><td>{} (the same slice \
+                             alone)</td><td>{}</td></tr>\n",
+                            s.triple, p.minimum_os
+                        )
+                    })
+                });
+                std::iter::once(joined).chain(alone)
             })
             .collect(),
         Version::Fmi3 => PLATFORMS

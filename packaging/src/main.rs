@@ -142,16 +142,32 @@ fn main() -> Result<(), Box<dyn Error>> {
     let fmu_dir = target.join("fmu");
     fs::create_dir_all(fmu_dir.join("fmi3"))?;
     let points = phase_loop::nominal_loop();
-    // FMI 2.0: one folder per platform (macOS: the universal file).
+    // FMI 2.0: one folder per platform (macOS: the universal file), and the slices FMI 2.0.4
+    // names a folder for (Apple silicon's `aarch64-darwin`).
     let xml = model_description_xml(&generated.xml_date_time())?;
     let fmi2_binaries = libraries
         .iter()
-        .map(|(platform, library)| {
-            let path = format!(
-                "binaries/{}/{MODEL_IDENTIFIER}.{}",
-                platform.folder, platform.suffix
+        .flat_map(|(platform, library)| {
+            let joined = (
+                format!(
+                    "binaries/{}/{MODEL_IDENTIFIER}.{}",
+                    platform.folder, platform.suffix
+                ),
+                library.joined.as_slice(),
             );
-            (path, library.joined.as_slice())
+            let alone = platform
+                .slices
+                .iter()
+                .zip(&library.slices)
+                .filter_map(|(slice, bytes)| {
+                    slice.fmi2_folder.map(|folder| {
+                        (
+                            format!("binaries/{folder}/{MODEL_IDENTIFIER}.{}", platform.suffix),
+                            bytes.as_slice(),
+                        )
+                    })
+                });
+            std::iter::once(joined).chain(alone)
         })
         .collect::<Vec<_>>();
     let fmu_path = fmu_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));

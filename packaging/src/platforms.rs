@@ -22,6 +22,10 @@ pub struct Slice {
     /// The FMI 3.0 platform tuple: FMI 3.0 has a folder per architecture, so each slice of a
     /// universal FMI 2.0 binary goes into its own folder there.
     pub fmi3_folder: &'static str,
+    /// A folder of the FMI 2.0 archive for this slice alone, beside the platform's own: FMI
+    /// 2.0.4 reads `darwin64` as 64-bit x86 and names `aarch64-darwin` for Apple silicon, so
+    /// the arm64 slice goes there too (the universal file stays in `darwin64`).
+    pub fmi2_folder: Option<&'static str>,
     /// The oldest glibc the library may need (Linux): cargo zigbuild links against it.
     pub glibc_floor: Option<&'static str>,
     pub linker: Linker,
@@ -57,6 +61,7 @@ pub const PLATFORMS: &[Platform] = &[
         slices: &[Slice {
             triple: "x86_64-unknown-linux-gnu",
             fmi3_folder: "x86_64-linux",
+            fmi2_folder: None,
             glibc_floor: Some("2.17"),
             linker: Linker::Zig,
             macos_deployment_target: None,
@@ -73,6 +78,7 @@ pub const PLATFORMS: &[Platform] = &[
         slices: &[Slice {
             triple: "x86_64-pc-windows-gnu",
             fmi3_folder: "x86_64-windows",
+            fmi2_folder: None,
             glibc_floor: None,
             linker: Linker::MinGw,
             macos_deployment_target: None,
@@ -90,6 +96,7 @@ pub const PLATFORMS: &[Platform] = &[
             Slice {
                 triple: "x86_64-apple-darwin",
                 fmi3_folder: "x86_64-darwin",
+                fmi2_folder: None,
                 glibc_floor: None,
                 linker: Linker::Zig,
                 macos_deployment_target: Some("10.12"),
@@ -97,6 +104,7 @@ pub const PLATFORMS: &[Platform] = &[
             Slice {
                 triple: "aarch64-apple-darwin",
                 fmi3_folder: "aarch64-darwin",
+                fmi2_folder: Some("aarch64-darwin"),
                 glibc_floor: None,
                 linker: Linker::Zig,
                 macos_deployment_target: Some("11.0"),
@@ -114,6 +122,7 @@ pub const PLATFORMS: &[Platform] = &[
         slices: &[Slice {
             triple: "aarch64-unknown-linux-gnu",
             fmi3_folder: "aarch64-linux",
+            fmi2_folder: None,
             glibc_floor: Some("2.17"),
             linker: Linker::Zig,
             macos_deployment_target: None,

@@ -25,6 +25,24 @@ def library_name(platform, model_identifier):
     return f"binaries/{platform['folder']}/{model_identifier}.{platform['suffix']}"
 
 
+def slice_library_names(platform, model_identifier):
+    """{FMI 2.0 path: FMI 3.0 folder} of the slices the FMI 2.0 archive also holds alone
+    (Apple silicon's `aarch64-darwin`, which FMI 2.0.4 names beside `darwin64`)."""
+    return {f"binaries/{s['fmi2_folder']}/{model_identifier}.{platform['suffix']}": s["fmi3_folder"]
+            for s in platform["slices"] if s.get("fmi2_folder")}
+
+
+def fmi2_library_names(table):
+    """Every library path of the FMI 2.0 archive for the packaged platforms."""
+    by_folder = {p["folder"]: p for p in table["platforms"]}
+    names = set()
+    for folder in table["packaged"]:
+        platform = by_folder[folder]
+        names.add(library_name(platform, table["model_identifier"]))
+        names |= set(slice_library_names(platform, table["model_identifier"]))
+    return names
+
+
 def extract_library(fmu, platform, model_identifier):
     """The platform's library from the archive, written below target/platform-tests/."""
     folder = WORK / platform["folder"]

@@ -121,3 +121,21 @@ def test_rust_fmi_model_exchange_gives_the_reference_mv(fmu3, model):
     mv = rust_fmi_steps(op, valve.fs, valve.fd, model, fmu=fmu3, model_exchange=True, fmi3=True)
     expected = np.array(reference.MODELS[model](op, valve.fs, valve.fd))
     assert np.max(np.abs(mv - expected)) < TOL
+
+
+def test_the_fmi2_archive_holds_apple_silicon_alone_as_fmi2_0_4_names_it(fmu, fmu3):
+    # FMI 2.0.4 reads darwin64 as 64-bit x86 and names aarch64-darwin for Apple silicon: the
+    # FMI 2.0 archive holds the arm64 slice there too, the very file of FMI 3.0's folder.
+    archive2, archive3 = zipfile.ZipFile(fmu), zipfile.ZipFile(fmu3)
+    ident = TABLE["model_identifier"]
+    checked = 0
+    for platform in TABLE["platforms"]:
+        if platform["folder"] not in TABLE["packaged"]:
+            continue
+        for name, fmi3_folder in platforms.slice_library_names(platform, ident).items():
+            data = archive2.read(name)
+            assert data == archive3.read(f"binaries/{fmi3_folder}/{ident}.{platform['suffix']}")
+            assert binaries.check_adhoc_signature(data)
+            checked += 1
+    if "darwin64" in TABLE["packaged"]:
+        assert checked == 1, "aarch64-darwin beside darwin64"

@@ -95,8 +95,7 @@ def test_every_platform_of_the_table_is_packaged_and_checked():
 def test_archive_holds_one_library_per_packaged_platform(fmu):
     names = set(zipfile.ZipFile(fmu).namelist())
     binaries_in = {n for n in names if n.startswith("binaries/")}
-    expected = {platforms.library_name(PLATFORMS[f], TABLE["model_identifier"])
-                for f in TABLE["packaged"]}
+    expected = platforms.fmi2_library_names(TABLE)
     assert binaries_in == expected
 
 

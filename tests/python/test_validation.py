@@ -22,9 +22,7 @@ def test_archive_holds_only_what_belongs(fmu):
     # Exactly the packaged platforms' libraries (the packager's table), the description, the
     # documentation and the icon.
     table = platforms.table()
-    by_folder = {p["folder"]: p for p in table["platforms"]}
-    libraries = {platforms.library_name(by_folder[f], table["model_identifier"])
-                 for f in table["packaged"]}
+    libraries = platforms.fmi2_library_names(table)
     names = set(zipfile.ZipFile(fmu).namelist())
     required = {"modelDescription.xml", "model.png", "documentation/index.html"} | libraries
     assert required <= names
@@ -119,7 +117,9 @@ def test_each_archive_documents_its_own_version(fmu, fmu3, version):
     folders = set(re.findall(r"<code>binaries/([\w-]+)</code>", page))
     in_archive = {n.split("/")[1] for n in archive.namelist() if n.startswith("binaries/")}
     table = platforms.table()
-    every = ({p["folder"] for p in table["platforms"]} if version == 2 else
+    every = ({p["folder"] for p in table["platforms"]}
+             | {s["fmi2_folder"] for p in table["platforms"] for s in p["slices"]
+                if s.get("fmi2_folder")} if version == 2 else
              {s["fmi3_folder"] for p in table["platforms"] for s in p["slices"]})
     assert folders == every and in_archive <= folders
     assert f"StictionValve (FMI {version}.0)" in page

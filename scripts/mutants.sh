@@ -28,12 +28,14 @@ for scope in "${scopes[@]}"; do
   for f in ${FILES[$scope]}; do globs+=(-f "$f"); done
   mkdir -p "target/mutants/$scope"
   echo "== $scope: $(cargo mutants --list --workspace "${globs[@]}" | wc -l) mutants"
-  # Exit 2 means some mutants were missed: report and go on to the next scope.
+  # Exit 2 (mutants missed) and 3 (some timed out) are results: report and go on.
   # The models are the valve crate's (its unit tests and tests/reference_models.rs); the
   # sampling and the instance are the FMU crate's (its unit tests and tests/sample_period.rs).
   if [ "$scope" = model ]; then tests=(--lib --test reference_models); else
     tests=(--lib --test sample_period); fi
+  status=0
   cargo mutants --workspace "${globs[@]}" --output "target/mutants/$scope" --jobs "${MUTANT_JOBS:-1}" \
-    -- "${tests[@]}" || [ $? -eq 2 ]
+    -- "${tests[@]}" || status=$?
+  case $status in 0 | 2 | 3) ;; *) exit "$status" ;; esac
   echo "missed in $scope: $(wc -l < "target/mutants/$scope/mutants.out/missed.txt")"
 done

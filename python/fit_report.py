@@ -187,8 +187,9 @@ def dataset_study(out_dir, each=12, samples=4000, seed=99):
         "![fit_loop on the dataset's loops](fit_loop_dataset.png)"])
 
 
-def section(out_dir):
-    """Markdown of the section; writes fit_loss_map.png into out_dir."""
+def section(out_dir, full=False):
+    """Markdown of the section; writes fit_loss_map.png into out_dir. `full` adds the two
+    fit_loop studies (about five minutes of fits)."""
     loss_map(out_dir / "fit_loss_map.png")
     table = ["| valve | model | fs, fd true | fit_valve | error | s | grid + DE + NM | error | s |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -203,5 +204,8 @@ def section(out_dir):
             "beside the grid + differential evolution + Nelder-Mead method of the public "
             "valve_estimation code, reimplemented with scipy on the same loss. Errors are the "
             "larger of |fs error| and |fd error|, in % of travel.")
-    return "\n".join([text, "", *table, "", "![loss map](fit_loss_map.png)", "",
-                      loop_study(out_dir), "", dataset_study(out_dir)])
+    studies = ([loop_study(out_dir), "", dataset_study(out_dir)] if full else [
+        "The two studies of `fit_loop` (S and J from OP and PV on 50 closed loops, and on loops "
+        "of the dataset's distribution) take about five minutes of fits: `bash scripts/run.sh "
+        "--full` adds them here."])
+    return "\n".join([text, "", *table, "", "![loss map](fit_loss_map.png)", "", *studies])

@@ -8,6 +8,8 @@ A case passes when MV stays within 0.5 % of travel of the physically expected tr
 import csv
 import html
 import sys
+import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import matplotlib
@@ -338,20 +340,41 @@ def markdown_to_html(table):
     return f"<table><tr>{head}</tr>{''.join(rows)}</table>"
 
 
+@contextmanager
+def stage(what):
+    """Says what the report is doing, and how long it took."""
+    print(f"report: {what} ...", flush=True)
+    started = time.monotonic()
+    yield
+    print(f"report: {what}: {time.monotonic() - started:.1f} s", flush=True)
+
+
 def main():
+    # --full: the heavy studies too (the fit_loop studies); the default report takes minutes.
+    full = "--full" in sys.argv[1:]
     OUT.mkdir(parents=True, exist_ok=True)
-    traces = simulate_all()
-    write_csv(traces)
-    table = pass_table(traces)
-    tests = list(suite.TESTS) + ["reversal"]
-    time_pngs = [time_figure(traces, test) for test in tests]
-    phase_pngs = [phase_figure(traces, test) for test in tests]
-    loop_rows = closed_loop.results()
-    closed_loop.figure(loop_rows, OUT / "closed_loop.png")
-    write_pages(table, time_pngs, phase_pngs, closed_loop.markdown(loop_rows), fmi3_section(table),
-                fit_report.section(OUT), dataset_report.section(OUT, ROOT / "target" / "dataset"
-                                                                / "report-sweep"),
-                detect_example.section(OUT) + "\n\n" + detect_benchmark.section(OUT))
+    with stage("the ISA suite through fmpy (5 models x 16 cases, FMI 2.0 Co-Simulation)"):
+        traces = simulate_all()
+        write_csv(traces)
+        table = pass_table(traces)
+    with stage("the ISA figures"):
+        tests = list(suite.TESTS) + ["reversal"]
+        time_pngs = [time_figure(traces, test) for test in tests]
+        phase_pngs = [phase_figure(traces, test) for test in tests]
+    with stage("the closed loop"):
+        loop_rows = closed_loop.results()
+        closed_loop.figure(loop_rows, OUT / "closed_loop.png")
+    with stage("FMI 3.0 and Model Exchange (the same suite)"):
+        fmi3 = fmi3_section(table)
+    with stage("the fits from data"):
+        fits = fit_report.section(OUT, full=full)
+    with stage("the labelled dataset (stictionvalve sweep)"):
+        dataset = dataset_report.section(OUT, ROOT / "target" / "dataset" / "report-sweep")
+    with stage("detect: the example record and the benchmark of detectors"):
+        detection = detect_example.section(OUT) + "\n\n" + detect_benchmark.section(OUT)
+    with stage("the pages"):
+        write_pages(table, time_pngs, phase_pngs, closed_loop.markdown(loop_rows), fmi3, fits,
+                    dataset, detection)
     print(compact_markdown_table(table))
 
 

@@ -1,5 +1,6 @@
 #![deny(unsafe_code)]
-//! StictionValve: a sticky control valve as an FMI 2.0 Co-Simulation FMU.
+//! StictionValve: a sticky control valve as an FMU for FMI 2.0 and FMI 3.0, Co-Simulation and
+//! Model Exchange in one binary.
 //!
 //! - [`model`], [`batch`], [`closed_loop`]: the valve itself, from the `valve` crate (pure safe
 //!   Rust, no FFI), re-exported.

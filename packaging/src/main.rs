@@ -43,7 +43,7 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-/// The test libraries whose fmi2CancelStep panics, for the platforms that run here.
+/// The test libraries whose fmi2GetStatus panics, for the platforms that run here.
 fn panic_probes(root: &Path, target: &Path) -> Result<(), Box<dyn Error>> {
     let probes = target.join("panic-probe");
     fs::create_dir_all(&probes)?;

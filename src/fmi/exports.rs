@@ -486,16 +486,21 @@ pub unsafe extern "C" fn fmi2DoStep(
 ) -> fmi2Status {
     let (t, h) = (current_communication_point, communication_step_size);
     guarded(c, Call::DoStep, |component| {
-        let logger = &component.logger;
-        if logger.events_enabled() {
-            component
-                .slave
-                .do_step(t, h, |event| log_step_event(logger, event))?;
-        } else {
-            component.slave.do_step(t, h, |_| {})?;
-        }
+        step(component, t, h)?;
         Ok(fmi2Status_fmi2OK)
     })
+}
+
+/// The step (t, t + h] of either version, its events logged when the master asked for them.
+pub(super) fn step(component: &mut Component, t: f64, h: f64) -> ValveResult<()> {
+    let logger = &component.logger;
+    if logger.events_enabled() {
+        component
+            .slave
+            .do_step(t, h, |event| log_step_event(logger, event))
+    } else {
+        component.slave.do_step(t, h, |_| {})
+    }
 }
 
 /// Logs a step event.

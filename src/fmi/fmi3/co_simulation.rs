@@ -9,7 +9,7 @@ use fmi_sys::fmi3::{
 };
 
 use crate::fmi::component::{guarded, unsupported_call};
-use crate::fmi::exports::log_step_event;
+use crate::fmi::exports::step;
 use crate::refusal::Refusal;
 use crate::state_machine::Call;
 
@@ -43,14 +43,7 @@ pub unsafe extern "C" fn fmi3DoStep(
                        lastSuccessfulTime",
             });
         };
-        let logger = &component.logger;
-        if logger.events_enabled() {
-            component
-                .slave
-                .do_step(t, h, |event| log_step_event(logger, event))?;
-        } else {
-            component.slave.do_step(t, h, |_| {})?;
-        }
+        step(component, t, h)?;
         // A step done: no event, no early return, and the time it reached.
         (*event, *terminate, *early) = (false, false, false);
         *last = component.slave.time();

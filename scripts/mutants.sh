@@ -18,7 +18,7 @@ export STICTION_PYTHON="$PWD/.venv/bin/python"
 declare -A FILES=(
   [model]="crates/valve/src/model/*.rs"
   [sampling]="src/sampling.rs"
-  [instance]="src/slave.rs src/slave/*.rs"
+  [instance]="src/instance.rs src/instance/*.rs"
 )
 scopes=("$@")
 [ ${#scopes[@]} -gt 0 ] || scopes=(model sampling instance)

@@ -6,7 +6,7 @@
 //!   Rust, no FFI), re-exported.
 //! - [`variables`]: the one table of FMU variables, from which everything else is derived.
 //! - [`description`]: writes `modelDescription.xml` from that table.
-//! - [`slave`], [`sampling`], [`state_machine`], [`saved_state`]: the co-simulation logic,
+//! - [`instance`], [`sampling`], [`state_machine`], [`saved_state`]: the co-simulation logic,
 //!   still safe Rust.
 //! - `fmi`: the thin C boundary, the only place with `unsafe`.
 
@@ -17,9 +17,9 @@ pub mod description3;
 pub mod exported_functions;
 #[allow(unsafe_code)]
 mod fmi;
+pub mod instance;
 pub mod refusal;
 pub mod sampling;
 pub mod saved_state;
-pub mod slave;
 pub mod state_machine;
 pub mod variables;

@@ -5,8 +5,8 @@
 
 use std::fmt;
 
+use crate::instance::MAX_VARYING_SAMPLES_PER_STEP;
 use crate::model::{FrictionError, ModelKind};
-use crate::slave::MAX_VARYING_SAMPLES_PER_STEP;
 use crate::state_machine::{Interface, MachineState};
 use crate::variables::{VarType, Variable, vr};
 
@@ -137,7 +137,7 @@ pub enum Refusal {
     },
 }
 
-pub type ValveResult<T> = Result<T, Refusal>;
+pub type CallResult<T> = Result<T, Refusal>;
 
 impl fmt::Display for Refusal {
     #[cold]

@@ -9,8 +9,8 @@
 //! The interface digest rejects states of another FMU or another interface version; the check
 //! (FNV-1a over all bytes before it) rejects corrupt ones. Every field is validated on reading.
 
+use crate::instance::{InitialisedValve, Instance, StopTime};
 use crate::model::{Friction, ModelKind, Valve};
-use crate::slave::{Running, Slave, StopTime};
 use crate::state_machine::{Interface, MachineState};
 use crate::variables::{self, fnv1a_128};
 
@@ -28,26 +28,26 @@ fn check(bytes: &[u8]) -> u64 {
     fnv1a_128(bytes) as u64
 }
 
-pub fn to_bytes(slave: &Slave) -> Vec<u8> {
+pub fn to_bytes(instance: &Instance) -> Vec<u8> {
     let mut body = Vec::with_capacity(96);
-    body.push(slave.state.code());
-    body.extend(slave.model.to_le_bytes());
+    body.push(instance.state.code());
+    body.extend(instance.model.to_le_bytes());
     for x in [
-        slave.fs,
-        slave.fd,
-        slave.op,
-        slave.op_slope,
-        slave.ts,
-        slave.time,
+        instance.fs,
+        instance.fd,
+        instance.op,
+        instance.op_slope,
+        instance.ts,
+        instance.time,
     ] {
         body.extend(x.to_le_bytes());
     }
-    let stop_time = slave.stop_time.get();
+    let stop_time = instance.stop_time.get();
     body.push(u8::from(stop_time.is_some()));
     body.extend(stop_time.unwrap_or(0.0).to_le_bytes());
-    body.push(slave.interface.code());
-    body.extend(slave.sampled_until.to_le_bytes());
-    match &slave.running {
+    body.push(instance.interface.code());
+    body.extend(instance.sampled_until.to_le_bytes());
+    match &instance.running {
         None => body.push(0),
         Some(running) => {
             body.push(1);
@@ -110,7 +110,7 @@ impl<'a> Reader<'a> {
 }
 
 /// Parses and validates a serialized state; the error says what is wrong with it.
-pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
+pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
     let Some((signed, sum)) = bytes.split_last_chunk::<8>() else {
         return Err("the byte string is too short to be a StictionValve state".into());
     };
@@ -161,7 +161,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
             Friction::new(fs, fd).map_err(|e| format!("the saved friction is invalid: {e}"))?;
         let valve = Valve::restore(kind, &words)
             .ok_or_else(|| format!("the saved {} model state is invalid", kind.name()))?;
-        Some(Running::new(friction, valve))
+        Some(InitialisedValve::new(friction, valve))
     } else {
         None
     };
@@ -208,7 +208,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Slave, String> {
             "the saved machine state {state} is not one of {interface}"
         ));
     }
-    Ok(Slave {
+    Ok(Instance {
         state,
         fs,
         fd,
@@ -230,24 +230,24 @@ mod tests {
     use super::*;
     use crate::variables::vr;
 
-    fn stepped() -> Slave {
-        let mut slave = Slave::new();
-        slave.setup_experiment(0.0, Some(5.0)).unwrap();
-        slave.enter_initialization_mode().unwrap();
-        slave.set_integers(&[vr::MODEL], &[4]).unwrap();
-        slave.exit_initialization_mode().unwrap();
+    fn stepped() -> Instance {
+        let mut instance = Instance::new();
+        instance.setup_experiment(0.0, Some(5.0)).unwrap();
+        instance.enter_initialization_mode().unwrap();
+        instance.set_integers(&[vr::MODEL], &[4]).unwrap();
+        instance.exit_initialization_mode().unwrap();
         for (k, op) in [10.0, 40.0, 45.0].into_iter().enumerate() {
-            slave.set_reals(&[vr::OP], &[op]).unwrap();
-            slave.do_step(k as f64 * 0.01, 0.01, |_| {}).unwrap();
+            instance.set_reals(&[vr::OP], &[op]).unwrap();
+            instance.do_step(k as f64 * 0.01, 0.01, |_| {}).unwrap();
         }
-        slave
+        instance
     }
 
     #[test]
     fn round_trips_every_state() {
-        let slave = stepped();
-        assert_eq!(from_bytes(&to_bytes(&slave)), Ok(slave));
-        let fresh = Slave::new();
+        let instance = stepped();
+        assert_eq!(from_bytes(&to_bytes(&instance)), Ok(instance));
+        let fresh = Instance::new();
         assert_eq!(from_bytes(&to_bytes(&fresh)), Ok(fresh));
     }
 
@@ -268,7 +268,7 @@ mod tests {
     #[test]
     fn a_stop_time_without_its_flag_is_refused() {
         // Found by the fuzzer: such bytes read back as a state that writes other bytes.
-        let bytes = to_bytes(&Slave::new());
+        let bytes = to_bytes(&Instance::new());
         let body_start = 8 + 2 + 16 + 4;
         let stop_at = body_start + 1 + 4 + 6 * 8 + 1;
         let mut body = bytes[body_start..bytes.len() - 8].to_vec();

@@ -1,5 +1,5 @@
 //! The table of the FMU's variables: the single source of truth for value references, names,
-//! types and start values. `modelDescription.xml` is written from it, the slave reads its
+//! types and start values. `modelDescription.xml` is written from it, the instance reads its
 //! defaults from it, and a test checks the generated XML against it.
 
 use crate::model::{MODEL_CHOICES, ModelKind};

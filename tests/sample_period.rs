@@ -1,32 +1,32 @@
-//! The sample period Ts through the safe slave API: with Ts > 0 MV at the sample instants does
+//! The sample period Ts through the safe instance API: with Ts > 0 MV at the sample instants does
 //! not depend on the master's communication steps, OP held or extrapolated with its derivative,
 //! and a long step with OP held is counted, not walked.
 
-use stiction_valve::slave::{Slave, StepEvent};
+use stiction_valve::instance::{Instance, StepEvent};
 use stiction_valve::variables::vr;
 
 const TS: f64 = 0.01;
 
 /// The revised model, fs = 3, fd = 1, at rest at `op`.
-fn valve(ts: f64, op: f64) -> Slave {
+fn valve(ts: f64, op: f64) -> Instance {
     valve_of(1, 3.0, 1.0, ts, op)
 }
 
-fn valve_of(model: i32, fs: f64, fd: f64, ts: f64, op: f64) -> Slave {
-    let mut slave = Slave::new();
-    slave.setup_experiment(0.0, None).unwrap();
-    slave.enter_initialization_mode().unwrap();
-    slave
+fn valve_of(model: i32, fs: f64, fd: f64, ts: f64, op: f64) -> Instance {
+    let mut instance = Instance::new();
+    instance.setup_experiment(0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance
         .set_reals(&[vr::FS, vr::FD, vr::TS, vr::OP], &[fs, fd, ts, op])
         .unwrap();
-    slave.set_integers(&[vr::MODEL], &[model]).unwrap();
-    slave.exit_initialization_mode().unwrap();
-    slave
+    instance.set_integers(&[vr::MODEL], &[model]).unwrap();
+    instance.exit_initialization_mode().unwrap();
+    instance
 }
 
-fn mv(slave: &Slave) -> f64 {
+fn mv(instance: &Instance) -> f64 {
     let mut out = [0.0];
-    slave.get_reals(&[vr::MV], &mut out).unwrap();
+    instance.get_reals(&[vr::MV], &mut out).unwrap();
     out[0]
 }
 
@@ -38,7 +38,7 @@ fn staircase(t: f64) -> f64 {
 
 /// Runs the staircase to 2 s with the given step sizes (cycled) and records MV at every 0.05 s.
 fn run_staircase(steps: &[f64]) -> Vec<f64> {
-    let mut slave = valve(TS, staircase(0.0));
+    let mut instance = valve(TS, staircase(0.0));
     let mut t = 0.0;
     let mut recorded = Vec::new();
     let mut next_record = 0.05;
@@ -46,11 +46,11 @@ fn run_staircase(steps: &[f64]) -> Vec<f64> {
         if t >= 2.0 - 1e-9 {
             break;
         }
-        slave.set_reals(&[vr::OP], &[staircase(t)]).unwrap();
-        slave.do_step(t, h, |_| {}).unwrap();
+        instance.set_reals(&[vr::OP], &[staircase(t)]).unwrap();
+        instance.do_step(t, h, |_| {}).unwrap();
         t += h;
         if (t - next_record).abs() < 1e-9 {
-            recorded.push(mv(&slave));
+            recorded.push(mv(&instance));
             next_record += 0.05;
         }
     }
@@ -72,17 +72,17 @@ fn held_op_gives_the_same_mv_whatever_the_masters_step() {
 
 /// OP = 10 + 30 t, given as its value and derivative at each communication point.
 fn run_ramp(h: f64, until: f64) -> f64 {
-    let mut slave = valve(TS, 10.0);
+    let mut instance = valve(TS, 10.0);
     let mut t = 0.0;
     while t < until - 1e-9 {
-        slave.set_reals(&[vr::OP], &[10.0 + 30.0 * t]).unwrap();
-        slave
+        instance.set_reals(&[vr::OP], &[10.0 + 30.0 * t]).unwrap();
+        instance
             .set_input_derivatives(&[vr::OP], &[1], &[30.0])
             .unwrap();
-        slave.do_step(t, h, |_| {}).unwrap();
+        instance.do_step(t, h, |_| {}).unwrap();
         t += h;
     }
-    mv(&slave)
+    mv(&instance)
 }
 
 #[test]
@@ -102,39 +102,39 @@ fn a_ramp_given_with_its_derivative_gives_the_same_mv_whatever_the_step() {
 
 #[test]
 fn without_the_derivative_op_is_held_over_the_step() {
-    let mut slave = valve(TS, 10.0);
-    slave.set_reals(&[vr::OP], &[20.0]).unwrap();
-    slave
+    let mut instance = valve(TS, 10.0);
+    instance.set_reals(&[vr::OP], &[20.0]).unwrap();
+    instance
         .set_input_derivatives(&[vr::OP], &[1], &[100.0])
         .unwrap();
-    slave.do_step(0.0, 0.1, |_| {}).unwrap();
+    instance.do_step(0.0, 0.1, |_| {}).unwrap();
     // Extrapolated to 20 + 100 * 0.1 = 30 at the last instant.
-    assert!((mv(&slave) - 29.0).abs() < 1e-9);
+    assert!((mv(&instance) - 29.0).abs() < 1e-9);
     // The derivative served one step; the next holds OP at 30 and the valve sticks there.
-    slave.set_reals(&[vr::OP], &[30.0]).unwrap();
-    slave.do_step(0.1, 0.1, |_| {}).unwrap();
-    assert!((mv(&slave) - 29.0).abs() < 1e-9);
+    instance.set_reals(&[vr::OP], &[30.0]).unwrap();
+    instance.do_step(0.1, 0.1, |_| {}).unwrap();
+    assert!((mv(&instance) - 29.0).abs() < 1e-9);
 }
 
 #[test]
 fn a_step_shorter_than_ts_takes_no_sample() {
-    let mut slave = valve(TS, 10.0);
-    slave.set_reals(&[vr::OP], &[20.0]).unwrap();
-    slave.do_step(0.0, 0.004, |_| {}).unwrap();
-    assert_eq!(mv(&slave), 10.0, "no instant in (0, 0.004]");
-    slave.do_step(0.004, 0.004, |_| {}).unwrap();
-    assert_eq!(mv(&slave), 10.0);
-    slave.do_step(0.008, 0.004, |_| {}).unwrap();
-    assert_eq!(mv(&slave), 19.0, "the instant 0.01 is in (0.008, 0.012]");
+    let mut instance = valve(TS, 10.0);
+    instance.set_reals(&[vr::OP], &[20.0]).unwrap();
+    instance.do_step(0.0, 0.004, |_| {}).unwrap();
+    assert_eq!(mv(&instance), 10.0, "no instant in (0, 0.004]");
+    instance.do_step(0.004, 0.004, |_| {}).unwrap();
+    assert_eq!(mv(&instance), 10.0);
+    instance.do_step(0.008, 0.004, |_| {}).unwrap();
+    assert_eq!(mv(&instance), 19.0, "the instant 0.01 is in (0.008, 0.012]");
 }
 
 #[test]
 fn an_hour_with_op_held_skips_the_fixed_point() {
-    let mut slave = valve(TS, 10.0);
-    slave.set_reals(&[vr::OP], &[20.0]).unwrap();
+    let mut instance = valve(TS, 10.0);
+    instance.set_reals(&[vr::OP], &[20.0]).unwrap();
     let mut events = Vec::new();
-    slave.do_step(0.0, 3600.0, |e| events.push(e)).unwrap();
-    assert_eq!(mv(&slave), 19.0);
+    instance.do_step(0.0, 3600.0, |e| events.push(e)).unwrap();
+    assert_eq!(mv(&instance), 19.0);
     let skipped: Vec<_> = events
         .iter()
         .filter_map(|e| match e {
@@ -144,42 +144,42 @@ fn an_hour_with_op_held_skips_the_fixed_point() {
         .collect();
     // Sample 1 breaks away, sample 2 sticks, sample 3 changes nothing: the rest are skipped.
     assert_eq!(skipped, vec![360_000 - 3]);
-    assert!((slave.time() - 3600.0).abs() < 1e-9);
+    assert!((instance.time() - 3600.0).abs() < 1e-9);
 }
 
 #[test]
 fn ts_zero_keeps_one_sample_per_step() {
-    let mut slave = valve(0.0, 10.0);
-    slave.set_reals(&[vr::OP], &[20.0]).unwrap();
-    slave.do_step(0.0, 3600.0, |_| {}).unwrap();
-    assert_eq!(mv(&slave), 19.0);
-    slave.do_step(3600.0, 0.001, |_| {}).unwrap();
-    assert_eq!(mv(&slave), 19.0, "OP held: stuck");
+    let mut instance = valve(0.0, 10.0);
+    instance.set_reals(&[vr::OP], &[20.0]).unwrap();
+    instance.do_step(0.0, 3600.0, |_| {}).unwrap();
+    assert_eq!(mv(&instance), 19.0);
+    instance.do_step(3600.0, 0.001, |_| {}).unwrap();
+    assert_eq!(mv(&instance), 19.0, "OP held: stuck");
 }
 
 #[test]
 fn bad_derivatives_and_periods_are_refused() {
-    let mut slave = valve(TS, 10.0);
+    let mut instance = valve(TS, 10.0);
     assert!(
-        slave
+        instance
             .set_input_derivatives(&[vr::FS], &[1], &[1.0])
             .is_err()
     );
     assert!(
-        slave
+        instance
             .set_input_derivatives(&[vr::OP], &[2], &[1.0])
             .is_err()
     );
     assert!(
-        slave
+        instance
             .set_input_derivatives(&[vr::OP], &[1], &[f64::NAN])
             .is_err()
     );
     assert!(
-        slave.set_reals(&[vr::TS], &[0.1]).is_err(),
+        instance.set_reals(&[vr::TS], &[0.1]).is_err(),
         "fixed after init"
     );
-    let mut fresh = Slave::new();
+    let mut fresh = Instance::new();
     for bad in [-0.01, f64::NAN, f64::INFINITY] {
         assert!(fresh.set_reals(&[vr::TS], &[bad]).is_err(), "Ts = {bad}");
     }
@@ -191,15 +191,15 @@ fn every_model_reaches_a_fixed_point_within_three_held_samples() {
     for model in 1..=5 {
         for (fs, fd) in [(3.0, 1.0), (3.0, 3.0), (3.0, -2.0), (0.0, 0.0)] {
             for ops in [[10.0, 20.0, 20.5], [10.0, 4.0, 9.0], [10.0, 120.0, -5.0]] {
-                let mut slave = valve_of(model, fs, fd, TS, ops[0]);
+                let mut instance = valve_of(model, fs, fd, TS, ops[0]);
                 let mut t = 0.0;
                 for &op in &ops[1..] {
-                    slave.set_reals(&[vr::OP], &[op]).unwrap();
-                    slave.do_step(t, TS, |_| {}).unwrap();
+                    instance.set_reals(&[vr::OP], &[op]).unwrap();
+                    instance.do_step(t, TS, |_| {}).unwrap();
                     t += TS;
                 }
                 let mut skipped = None;
-                slave
+                instance
                     .do_step(t, 1000.0, |e| {
                         if let StepEvent::FixedPoint { time, skipped: n } = e {
                             skipped = Some((time, n));

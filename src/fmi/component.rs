@@ -10,8 +10,8 @@ use fmi_sys::fmi2::{
 
 use super::logger::Logger;
 use super::names::{FmiVersion, name};
-use crate::refusal::{Refusal, ValveResult};
-use crate::slave::Slave;
+use crate::instance::Instance;
+use crate::refusal::{CallResult, Refusal};
 use crate::state_machine::Call;
 
 /// Marks live instances, so a stale or foreign pointer is refused instead of used. Its upper
@@ -23,7 +23,7 @@ const _: () = assert!(COMPONENT_MAGIC as i32 as u64 == COMPONENT_MAGIC);
 #[repr(C)]
 pub struct Component {
     magic: u64,
-    pub slave: Slave,
+    pub instance: Instance,
     pub logger: Logger,
     /// The call being served: its name, in the instance's FMI version, goes in front of every
     /// message.
@@ -36,14 +36,14 @@ pub struct Component {
 }
 
 pub struct SavedState {
-    pub slave: Slave,
+    pub instance: Instance,
 }
 
 impl Component {
-    pub fn into_raw(slave: Slave, logger: Logger, version: FmiVersion) -> fmi2Component {
+    pub fn into_raw(instance: Instance, logger: Logger, version: FmiVersion) -> fmi2Component {
         Box::into_raw(Box::new(Component {
             magic: COMPONENT_MAGIC,
-            slave,
+            instance,
             logger,
             call: Call::Instantiate,
             version,
@@ -83,7 +83,7 @@ impl Component {
 
     /// Logs the outcome of a call and turns it into a status.
     #[inline]
-    pub fn status(&mut self, result: ValveResult<()>) -> fmi2Status {
+    pub fn status(&mut self, result: CallResult<()>) -> fmi2Status {
         match result {
             Ok(()) => fmi2Status_fmi2OK,
             Err(refusal) => self.refused(refusal),
@@ -103,7 +103,7 @@ impl Component {
     #[cold]
     #[inline(never)]
     pub fn fail_as(&mut self, function: &str, message: &str) -> fmi2Status {
-        self.slave.set_error();
+        self.instance.set_error();
         self.logger.error(&format!("{function}: {message}"));
         fmi2Status_fmi2Error
     }
@@ -114,7 +114,7 @@ impl Component {
     #[cold]
     #[inline(never)]
     pub fn fail(&mut self, message: &str) -> fmi2Status {
-        self.slave.set_error();
+        self.instance.set_error();
         self.logger
             .error(&format!("{}: {message}", name(self.version, self.call)));
         fmi2Status_fmi2Error
@@ -123,8 +123,8 @@ impl Component {
 
 impl Component {
     /// A new FMU state owned by this instance.
-    pub fn new_state(&mut self, slave: Slave) -> fmi2FMUstate {
-        let state = Box::into_raw(Box::new(SavedState { slave })) as fmi2FMUstate;
+    pub fn new_state(&mut self, instance: Instance) -> fmi2FMUstate {
+        let state = Box::into_raw(Box::new(SavedState { instance })) as fmi2FMUstate;
         self.states.push(state);
         state
     }
@@ -147,12 +147,12 @@ impl Component {
     }
 
     /// Overwrites one of this instance's live states; false if `s` is not one.
-    pub fn overwrite_state(&mut self, s: fmi2FMUstate, slave: Slave) -> bool {
+    pub fn overwrite_state(&mut self, s: fmi2FMUstate, instance: Instance) -> bool {
         if !self.owns_state(s) {
             return false;
         }
         // SAFETY: a live state of this instance; no other reference to it is held.
-        unsafe { (*(s as *mut SavedState)).slave = slave };
+        unsafe { (*(s as *mut SavedState)).instance = instance };
         true
     }
 
@@ -187,14 +187,14 @@ impl Drop for Component {
 pub fn guarded(
     c: fmi2Component,
     call: Call,
-    body: impl FnOnce(&mut Component) -> ValveResult<fmi2Status>,
+    body: impl FnOnce(&mut Component) -> CallResult<fmi2Status>,
 ) -> fmi2Status {
     // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
     let Some(component) = (unsafe { Component::from_raw(c) }) else {
         return fmi2Status_fmi2Error;
     };
     component.call = call;
-    let outcome = match component.slave.require(call) {
+    let outcome = match component.instance.require(call) {
         Ok(()) => catch_unwind(AssertUnwindSafe(|| {
             #[cfg(feature = "panic-probe")]
             if call == Call::GetStatus {
@@ -226,7 +226,7 @@ pub fn guard(
 pub fn outside_the_table(
     c: fmi2Component,
     function: &'static str,
-    body: impl FnOnce(&mut Component) -> ValveResult<fmi2Status>,
+    body: impl FnOnce(&mut Component) -> CallResult<fmi2Status>,
 ) -> fmi2Status {
     // SAFETY: an instance pointer from the master is NULL or one this FMU returned.
     let Some(component) = (unsafe { Component::from_raw(c) }) else {
@@ -255,7 +255,7 @@ pub fn unsupported_call(c: fmi2Component, function: &'static str, why: &'static 
 #[inline(never)]
 fn finish(
     component: &mut Component,
-    outcome: std::thread::Result<ValveResult<fmi2Status>>,
+    outcome: std::thread::Result<CallResult<fmi2Status>>,
 ) -> fmi2Status {
     // Writing a message must not unwind into the master either.
     catch_unwind(AssertUnwindSafe(|| {
@@ -263,7 +263,7 @@ fn finish(
             Ok(Ok(status)) => status,
             Ok(Err(refusal)) => component.refused(refusal),
             Err(_) => {
-                component.slave.set_fatal();
+                component.instance.set_fatal();
                 component.logger.fatal(&format!(
                     "{}: internal error (a bug in StictionValve); the instance can only be freed",
                     name(component.version, component.call)

@@ -15,8 +15,8 @@ use super::logger::{Callback, Logger, c_string};
 use super::names::{FmiVersion, fmi2_name};
 use super::states;
 use super::values::{self, Arrays};
-use crate::refusal::{Refusal, ValveResult};
-use crate::slave::{Slave, StepEvent};
+use crate::instance::{Instance, StepEvent};
+use crate::refusal::{CallResult, Refusal};
 use crate::state_machine::{Call, Interface};
 use crate::variables::{self, FMI_VERSION};
 
@@ -101,7 +101,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let expected = variables::guid();
         match guid {
             Some(g) if g == expected => {
-                Component::into_raw(Slave::for_interface(interface), logger, FmiVersion::Fmi2)
+                Component::into_raw(Instance::for_interface(interface), logger, FmiVersion::Fmi2)
             }
             Some(g) => refuse(format!(
                 "GUID {g} does not match this FMU's {expected}: the modelDescription.xml is not this binary's"
@@ -162,7 +162,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 ) -> fmi2Status {
     guard(c, Call::SetupExperiment, |component| {
         let stop = (stop_time_defined != 0).then_some(stop_time);
-        let result = component.slave.setup_experiment(start_time, stop);
+        let result = component.instance.setup_experiment(start_time, stop);
         component.status(result)
     })
 }
@@ -172,7 +172,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     guard(c, Call::EnterInitializationMode, |component| {
-        let result = component.slave.enter_initialization_mode();
+        let result = component.instance.enter_initialization_mode();
         component.status(result)
     })
 }
@@ -182,17 +182,17 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     guard(c, Call::ExitInitializationMode, |component| {
-        let result = component.slave.exit_initialization_mode();
+        let result = component.instance.exit_initialization_mode();
         if result.is_ok()
             && component.logger.events_enabled()
-            && let Some(running) = component.slave.running()
+            && let Some(running) = component.instance.running()
         {
             component.logger.event(&format!(
                 "initialised: model {}, fs = {}, fd = {}, Ts = {} s, valve at rest at MV = {}",
                 running.valve().kind().name(),
                 running.friction.fs(),
                 running.friction.fd(),
-                component.slave.ts,
+                component.instance.ts,
                 running.output().mv
             ));
         }
@@ -205,7 +205,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     guard(c, Call::Terminate, |component| {
-        let result = component.slave.terminate();
+        let result = component.instance.terminate();
         component.status(result)
     })
 }
@@ -215,13 +215,13 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     guard(c, Call::Reset, |component| {
-        let result = component.slave.reset();
+        let result = component.instance.reset();
         component.status(result)
     })
 }
 
 /// The FMI 2.0 get (`*mut`) or set (`*const`) entry point of one type: the arrays as the C
-/// call gives them (no copy: masters make these calls every step), then the slave's accessor.
+/// call gives them (no copy: masters make these calls every step), then the instance's accessor.
 macro_rules! values_entry {
     ($name:ident, $direction:ident, $values:ty, $call:expr, $access:expr) => {
         /// # Safety
@@ -250,28 +250,28 @@ values_entry!(
     get,
     *mut fmi2Real,
     Call::GetReal,
-    Slave::get_reals
+    Instance::get_reals
 );
 values_entry!(
     fmi2SetReal,
     set,
     *const fmi2Real,
     Call::SetReal,
-    Slave::set_reals
+    Instance::set_reals
 );
 values_entry!(
     fmi2GetInteger,
     get,
     *mut fmi2Integer,
     Call::GetInteger,
-    Slave::get_integers
+    Instance::get_integers
 );
 values_entry!(
     fmi2SetInteger,
     set,
     *const fmi2Integer,
     Call::SetInteger,
-    Slave::set_integers
+    Instance::set_integers
 );
 values_entry!(
     fmi2GetBoolean,
@@ -288,19 +288,19 @@ values_entry!(
     set_c_booleans
 );
 
-/// fmi2Boolean is a C int; the slave speaks `bool`. Outputs are written only on success.
-fn get_c_booleans(slave: &Slave, vrs: &[u32], out: &mut [fmi2Boolean]) -> ValveResult<()> {
+/// fmi2Boolean is a C int; the instance speaks `bool`. Outputs are written only on success.
+fn get_c_booleans(instance: &Instance, vrs: &[u32], out: &mut [fmi2Boolean]) -> CallResult<()> {
     let mut values = vec![false; out.len()];
-    slave.get_booleans(vrs, &mut values)?;
+    instance.get_booleans(vrs, &mut values)?;
     for (o, v) in out.iter_mut().zip(values) {
         *o = c_int::from(v);
     }
     Ok(())
 }
 
-fn set_c_booleans(slave: &mut Slave, vrs: &[u32], input: &[fmi2Boolean]) -> ValveResult<()> {
+fn set_c_booleans(instance: &mut Instance, vrs: &[u32], input: &[fmi2Boolean]) -> CallResult<()> {
     let values: Vec<bool> = input.iter().map(|&v| v != 0).collect();
-    slave.set_booleans(vrs, &values)
+    instance.set_booleans(vrs, &values)
 }
 
 /// The FMU has no String variables: only an empty request succeeds.
@@ -455,7 +455,9 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
         ) else {
             return null_argument(component, "vr, order or value");
         };
-        let result = component.slave.set_input_derivatives(vrs, orders, values);
+        let result = component
+            .instance
+            .set_input_derivatives(vrs, orders, values);
         component.status(result)
     })
 }
@@ -492,14 +494,14 @@ pub unsafe extern "C" fn fmi2DoStep(
 }
 
 /// The step (t, t + h] of either version, its events logged when the master asked for them.
-pub(super) fn step(component: &mut Component, t: f64, h: f64) -> ValveResult<()> {
+pub(super) fn step(component: &mut Component, t: f64, h: f64) -> CallResult<()> {
     let logger = &component.logger;
     if logger.events_enabled() {
         component
-            .slave
+            .instance
             .do_step(t, h, |event| log_step_event(logger, event))
     } else {
-        component.slave.do_step(t, h, |_| {})
+        component.instance.do_step(t, h, |_| {})
     }
 }
 
@@ -553,7 +555,7 @@ fn status_query<T>(
             *out = v;
             fmi2Status_fmi2OK
         }
-        // The standard's answer for information the slave cannot give: steps are synchronous.
+        // The standard's answer for information the instance cannot give: steps are synchronous.
         None => fmi2Status_fmi2Discard,
     }
 }
@@ -581,7 +583,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 ) -> fmi2Status {
     guard(c, Call::GetStatus, |component| {
         status_query(component, value, |component| {
-            (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then(|| component.slave.time())
+            (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then(|| component.instance.time())
         })
     })
 }

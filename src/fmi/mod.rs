@@ -1,5 +1,5 @@
 //! The FMI 2.0 and FMI 3.0 C boundary: the only `unsafe` code. Every entry checks its pointers and the call
-//! sequence (through the safe [`crate::slave::Slave`]), catches panics and answers with an
+//! sequence (through the safe [`crate::instance::Instance`]), catches panics and answers with an
 //! fmi2Status and a log message.
 
 mod component;

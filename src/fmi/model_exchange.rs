@@ -14,7 +14,7 @@ use crate::state_machine::Call;
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
     guard(c, Call::EnterEventMode, |component| {
-        let result = component.slave.enter_event_mode();
+        let result = component.instance.enter_event_mode();
         component.status(result)
     })
 }
@@ -34,7 +34,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
         };
         let logger = &component.logger;
         let log_events = logger.events_enabled();
-        let result = component.slave.new_discrete_states(|event| {
+        let result = component.instance.new_discrete_states(|event| {
             if log_events {
                 log_step_event(logger, event);
             }
@@ -61,7 +61,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
     guard(c, Call::EnterContinuousTimeMode, |component| {
-        let result = component.slave.enter_continuous_time_mode();
+        let result = component.instance.enter_continuous_time_mode();
         component.status(result)
     })
 }
@@ -77,7 +77,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 ) -> fmi2Status {
     let call = Call::CompletedIntegratorStep;
     guard(c, call, |component| {
-        if let Err(e) = component.slave.completed_integrator_step() {
+        if let Err(e) = component.instance.completed_integrator_step() {
             return component.status(Err(e));
         }
         // SAFETY: NULL or writable, as the master passes them.
@@ -101,7 +101,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     guard(c, Call::SetTime, |component| {
-        let result = component.slave.set_time(time);
+        let result = component.instance.set_time(time);
         component.status(result)
     })
 }
@@ -119,7 +119,7 @@ macro_rules! no_states {
             n: usize,
         ) -> ::fmi_sys::fmi2::fmi2Status {
             $crate::fmi::component::guard(c, $call, |component| {
-                let result = component.slave.no_continuous_states($call, n);
+                let result = component.instance.no_continuous_states($call, n);
                 component.status(result)
             })
         }

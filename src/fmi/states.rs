@@ -6,8 +6,8 @@ use fmi_sys::fmi2::{fmi2Component, fmi2FMUstate, fmi2Status, fmi2Status_fmi2OK};
 
 use super::component::{Component, guard, slice, slice_mut};
 use super::exports::null_argument;
+use crate::instance::Instance;
 use crate::saved_state;
-use crate::slave::Slave;
 use crate::state_machine::Call;
 
 /// The master's `fmi2FMUstate` variable behind `state`, for the functions that take its address.
@@ -30,11 +30,15 @@ fn state_slot<'a>(
     }
 }
 
-/// Stores `slave` into the master's variable: a new state for NULL, else the live state there.
-fn store_state(component: &mut Component, slot: &mut fmi2FMUstate, slave: Slave) -> fmi2Status {
+/// Stores `instance` into the master's variable: a new state for NULL, else the live state there.
+fn store_state(
+    component: &mut Component,
+    slot: &mut fmi2FMUstate,
+    instance: Instance,
+) -> fmi2Status {
     if slot.is_null() {
-        *slot = component.new_state(slave);
-    } else if !component.overwrite_state(*slot, slave) {
+        *slot = component.new_state(instance);
+    } else if !component.overwrite_state(*slot, instance) {
         return component.fail("*FMUstate is neither NULL nor a live state of this instance");
     }
     fmi2Status_fmi2OK
@@ -48,7 +52,7 @@ pub unsafe fn get(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
             Ok(slot) => slot,
             Err(refused) => return refused,
         };
-        let snapshot = component.slave.snapshot();
+        let snapshot = component.instance.snapshot();
         store_state(component, slot, snapshot)
     })
 }
@@ -57,9 +61,9 @@ pub unsafe fn get(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
 /// `state` is NULL or a state of this FMU.
 pub unsafe fn set(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     guard(c, Call::SetFmuState, |component| {
-        match component.state(state).map(|saved| saved.slave.clone()) {
+        match component.state(state).map(|saved| saved.instance.clone()) {
             Some(saved) => {
-                let result = component.slave.restore(&saved);
+                let result = component.instance.restore(&saved);
                 component.status(result)
             }
             None => component.fail("FMUstate is NULL or not a live state of this instance"),
@@ -96,7 +100,7 @@ pub unsafe fn serialized_size(
     guard(c, Call::SerializedFmuStateSize, |component| {
         let length = component
             .state(state)
-            .map(|saved| saved_state::to_bytes(&saved.slave).len());
+            .map(|saved| saved_state::to_bytes(&saved.instance).len());
         // SAFETY: NULL or writable.
         let (Some(length), Some(size)) = (length, unsafe { size.as_mut() }) else {
             return component
@@ -118,7 +122,7 @@ pub unsafe fn serialize(
     guard(c, Call::SerializeFmuState, |component| {
         let Some(serialized) = component
             .state(state)
-            .map(|saved| saved_state::to_bytes(&saved.slave))
+            .map(|saved| saved_state::to_bytes(&saved.instance))
         else {
             return component.fail("FMUstate is not a live state of this instance");
         };
@@ -155,7 +159,7 @@ pub unsafe fn deserialize(
             return null_argument(component, "serializedState");
         };
         match saved_state::from_bytes(input) {
-            Ok(slave) => store_state(component, slot, slave),
+            Ok(instance) => store_state(component, slot, instance),
             Err(e) => component.fail(&e),
         }
     })

@@ -4,8 +4,8 @@
 use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2OK};
 
 use super::component::{guarded, slice, slice_mut};
-use crate::refusal::{Refusal, ValveResult};
-use crate::slave::Slave;
+use crate::instance::Instance;
+use crate::refusal::{CallResult, Refusal};
 use crate::state_machine::Call;
 
 /// The C arguments of a get or set: `nvr` references at `vr`, `values` at `value` (FMI 3.0
@@ -19,7 +19,7 @@ pub struct Arrays<V> {
 }
 
 impl<V> Arrays<V> {
-    fn counts_agree(&self) -> ValveResult<()> {
+    fn counts_agree(&self) -> CallResult<()> {
         if self.values == self.nvr {
             Ok(())
         } else {
@@ -36,7 +36,7 @@ pub fn get<T>(
     c: fmi2Component,
     call: Call,
     arrays: Arrays<*mut T>,
-    read: impl FnOnce(&Slave, &[u32], &mut [T]) -> ValveResult<()>,
+    read: impl FnOnce(&Instance, &[u32], &mut [T]) -> CallResult<()>,
 ) -> fmi2Status {
     guarded(c, call, |component| {
         arrays.counts_agree()?;
@@ -46,7 +46,7 @@ pub fn get<T>(
         }) else {
             return Err(Refusal::NullArgument { what: arrays.null });
         };
-        read(&component.slave, vrs, out)?;
+        read(&component.instance, vrs, out)?;
         Ok(fmi2Status_fmi2OK)
     })
 }
@@ -56,7 +56,7 @@ pub fn set<T>(
     c: fmi2Component,
     call: Call,
     arrays: Arrays<*const T>,
-    write: impl FnOnce(&mut Slave, &[u32], &[T]) -> ValveResult<()>,
+    write: impl FnOnce(&mut Instance, &[u32], &[T]) -> CallResult<()>,
 ) -> fmi2Status {
     guarded(c, call, |component| {
         arrays.counts_agree()?;
@@ -66,7 +66,7 @@ pub fn set<T>(
         }) else {
             return Err(Refusal::NullArgument { what: arrays.null });
         };
-        write(&mut component.slave, vrs, input)?;
+        write(&mut component.instance, vrs, input)?;
         Ok(fmi2Status_fmi2OK)
     })
 }

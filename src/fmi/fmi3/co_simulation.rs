@@ -46,7 +46,7 @@ pub unsafe extern "C" fn fmi3DoStep(
         step(component, t, h)?;
         // A step done: no event, no early return, and the time it reached.
         (*event, *terminate, *early) = (false, false, false);
-        *last = component.slave.time();
+        *last = component.instance.time();
         Ok(fmi3Status_fmi3OK)
     })
 }

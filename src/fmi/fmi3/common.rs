@@ -14,8 +14,8 @@ use crate::fmi::component::{Component, guard, slice};
 use crate::fmi::logger::{Callback, Logger};
 use crate::fmi::names::{FmiVersion, fmi3_name};
 use crate::fmi::states;
+use crate::instance::Instance;
 use crate::refusal::Refusal;
-use crate::slave::Slave;
 use crate::state_machine::{Call, Interface};
 use crate::variables;
 
@@ -77,7 +77,7 @@ unsafe fn instantiate(
         let expected = variables::guid();
         match token {
             Some(t) if t == expected => {
-                Component::into_raw(Slave::for_interface(interface), logger, FmiVersion::Fmi3)
+                Component::into_raw(Instance::for_interface(interface), logger, FmiVersion::Fmi3)
             }
             Some(t) => refuse(format!(
                 "instantiationToken {t} does not match this FMU's {expected}: the \
@@ -246,7 +246,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     guard(instance, Call::EnterInitializationMode, |component| {
         let stop = stop_time_defined.then_some(stop_time);
         let result = component
-            .slave
+            .instance
             .enter_initialization_mode_at(start_time, stop);
         component.status(result)
     })

@@ -44,7 +44,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
         };
         let logger = &component.logger;
         let log_events = logger.events_enabled();
-        let result = component.slave.new_discrete_states(|event| {
+        let result = component.instance.new_discrete_states(|event| {
             if log_events {
                 log_step_event(logger, event);
             }
@@ -82,7 +82,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     terminate_simulation: *mut fmi3Boolean,
 ) -> fmi3Status {
     guard(instance, Call::CompletedIntegratorStep, |component| {
-        if let Err(refusal) = component.slave.completed_integrator_step() {
+        if let Err(refusal) = component.instance.completed_integrator_step() {
             return component.refused(refusal);
         }
         // SAFETY: NULL or writable, as the master passes them.

@@ -10,16 +10,16 @@ use fmi_sys::fmi3::{
 
 use crate::fmi::component::outside_the_table;
 use crate::fmi::values::{self, Arrays};
-use crate::refusal::{Refusal, ValveResult};
-use crate::slave::Slave;
+use crate::instance::Instance;
+use crate::refusal::{CallResult, Refusal};
 use crate::state_machine::Call;
 use crate::variables::vr;
 
 /// The FMI 3.0 Float64 setter: the Reals, and time, which is not settable. Time is not in the
 /// core's table, so setting it is refused there as an unknown reference; only then is the
 /// refusal told more exactly (on the failing path alone, so a good call pays nothing for it).
-fn set_float64s(slave: &mut Slave, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
-    slave
+fn set_float64s(instance: &mut Instance, vrs: &[u32], values: &[f64]) -> CallResult<()> {
+    instance
         .set_reals(vrs, values)
         .map_err(|refusal| match refusal {
             Refusal::UnknownReference { vr: vr::TIME, .. } => Refusal::IndependentSet,
@@ -30,7 +30,7 @@ fn set_float64s(slave: &mut Slave, vrs: &[u32], values: &[f64]) -> ValveResult<(
 /// The FMI 3.0 get or set entry point of one type on the core's accessors, on the hot path
 /// (see [`get_set_pair`]).
 /// The FMI 3.0 get (`*mut`) or set (`*const`) entry point of one type: the arrays as the C
-/// call gives them, then the slave's accessor.
+/// call gives them, then the instance's accessor.
 macro_rules! values_entry {
     ($name:ident, $direction:ident, $values:ty, $call:expr, $access:expr) => {
         /// # Safety
@@ -60,7 +60,7 @@ values_entry!(
     get,
     *mut fmi3Float64,
     Call::GetReal,
-    Slave::get_reals_and_time
+    Instance::get_reals_and_time
 );
 values_entry!(
     fmi3SetFloat64,
@@ -74,28 +74,28 @@ values_entry!(
     get,
     *mut fmi3Int32,
     Call::GetInteger,
-    Slave::get_integers
+    Instance::get_integers
 );
 values_entry!(
     fmi3SetInt32,
     set,
     *const fmi3Int32,
     Call::SetInteger,
-    Slave::set_integers
+    Instance::set_integers
 );
 values_entry!(
     fmi3GetBoolean,
     get,
     *mut fmi3Boolean,
     Call::GetBoolean,
-    Slave::get_booleans
+    Instance::get_booleans
 );
 values_entry!(
     fmi3SetBoolean,
     set,
     *const fmi3Boolean,
     Call::SetBoolean,
-    Slave::set_booleans
+    Instance::set_booleans
 );
 
 fn no_variables(

@@ -18,11 +18,11 @@ pub(crate) use stop_time::StopTime;
 
 pub use model_exchange::EventInfo;
 
-use crate::refusal::{Refusal, ValveResult};
+use crate::refusal::{CallResult, Refusal};
 
 /// A parameter's value against the table: finite, and within its min and max where it has
 /// them. Inputs are not checked here: a NaN OP is refused by the sample that would use it.
-fn check_range(var: &'static Variable, value: f64) -> ValveResult<()> {
+fn check_range(var: &'static Variable, value: f64) -> CallResult<()> {
     if var.causality != Causality::Parameter {
         return Ok(());
     }
@@ -37,13 +37,13 @@ fn check_range(var: &'static Variable, value: f64) -> ValveResult<()> {
 /// The valve once initialised: validated friction, the chosen model's state, and that state's
 /// output (kept beside it, so that reading MV or stuck asks nothing of the model).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Running {
+pub struct InitialisedValve {
     pub friction: Friction,
     valve: Valve,
     output: Output,
 }
 
-impl Running {
+impl InitialisedValve {
     pub fn new(friction: Friction, valve: Valve) -> Self {
         let output = valve.output();
         Self {
@@ -116,7 +116,7 @@ impl Instants {
     }
 
     #[inline]
-    fn sample(self, running: &mut Running, on_event: &mut impl FnMut(StepEvent)) {
+    fn sample(self, running: &mut InitialisedValve, on_event: &mut impl FnMut(StepEvent)) {
         // Once per step at its start (Ts = 0), or the one instant a step of Ts holds: no
         // fixed point to look for.
         let single = if self.ts == 0.0 {
@@ -153,9 +153,9 @@ impl Instants {
 /// reaches a fixed point and costs nothing however long the step.
 pub const MAX_VARYING_SAMPLES_PER_STEP: i64 = 100_000_000;
 
-/// Everything an FMU state holds; `Slave` is exactly this plus nothing, so a snapshot is a clone.
+/// Everything an FMU state holds; `Instance` is exactly this plus nothing, so a snapshot is a clone.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Slave {
+pub struct Instance {
     pub(crate) state: MachineState,
     pub(crate) fs: f64,
     pub(crate) fd: f64,
@@ -166,7 +166,7 @@ pub struct Slave {
     pub(crate) ts: f64,
     pub(crate) time: f64,
     pub(crate) stop_time: StopTime,
-    pub(crate) running: Option<Running>,
+    pub(crate) running: Option<InitialisedValve>,
     pub(crate) interface: Interface,
     /// Model Exchange: the sample instants up to this time have been taken.
     pub(crate) sampled_until: f64,
@@ -174,7 +174,7 @@ pub struct Slave {
     pub(crate) samples: SampleCache,
 }
 
-impl Default for Slave {
+impl Default for Instance {
     fn default() -> Self {
         Self::new()
     }
@@ -187,7 +187,7 @@ fn time_tolerance(t: f64) -> f64 {
     TIME_TOLERANCE * t.abs().max(1.0)
 }
 
-impl Slave {
+impl Instance {
     pub fn new() -> Self {
         Self::for_interface(Interface::CoSimulation)
     }
@@ -222,14 +222,14 @@ impl Slave {
         self.time
     }
 
-    pub fn running(&self) -> Option<&Running> {
+    pub fn running(&self) -> Option<&InitialisedValve> {
         self.running.as_ref()
     }
 
     /// Fails with a message naming the state when the call is out of sequence or of the other
     /// interface (the FMI layer puts the function's name in front).
     #[inline]
-    pub fn require(&self, call: Call) -> ValveResult<()> {
+    pub fn require(&self, call: Call) -> CallResult<()> {
         if let Some(interface) = call.interface()
             && interface != self.interface
         {
@@ -258,12 +258,12 @@ impl Slave {
         }
     }
 
-    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> ValveResult<()> {
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult<()> {
         self.require(Call::SetupExperiment)?;
         self.set_experiment(start_time, stop_time)
     }
 
-    fn set_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> ValveResult<()> {
+    fn set_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult<()> {
         if !start_time.is_finite() {
             return Err(Refusal::StartTime { start: start_time });
         }
@@ -286,21 +286,21 @@ impl Slave {
         &mut self,
         start_time: f64,
         stop_time: Option<f64>,
-    ) -> ValveResult<()> {
+    ) -> CallResult<()> {
         self.require(Call::EnterInitializationMode)?;
         self.set_experiment(start_time, stop_time)?;
         self.state = MachineState::InitializationMode;
         Ok(())
     }
 
-    pub fn enter_initialization_mode(&mut self) -> ValveResult<()> {
+    pub fn enter_initialization_mode(&mut self) -> CallResult<()> {
         self.require(Call::EnterInitializationMode)?;
         self.state = MachineState::InitializationMode;
         Ok(())
     }
 
     /// Checks every parameter and puts the valve at rest at the initial OP.
-    pub fn exit_initialization_mode(&mut self) -> ValveResult<()> {
+    pub fn exit_initialization_mode(&mut self) -> CallResult<()> {
         self.require(Call::ExitInitializationMode)?;
         let friction = Friction::new(self.fs, self.fd).map_err(Refusal::Friction)?;
         let Some(kind) = ModelKind::from_code(self.model) else {
@@ -312,7 +312,10 @@ impl Slave {
         if self.interface == Interface::ModelExchange && self.ts <= 0.0 {
             return Err(Refusal::ModelExchangeWithoutTs { ts: self.ts });
         }
-        self.running = Some(Running::new(friction, Valve::at_rest(kind, self.op)));
+        self.running = Some(InitialisedValve::new(
+            friction,
+            Valve::at_rest(kind, self.op),
+        ));
         self.sampled_until = self.time;
         self.state = match self.interface {
             Interface::CoSimulation => MachineState::StepComplete,
@@ -321,14 +324,14 @@ impl Slave {
         Ok(())
     }
 
-    pub fn terminate(&mut self) -> ValveResult<()> {
+    pub fn terminate(&mut self) -> CallResult<()> {
         self.require(Call::Terminate)?;
         self.state = MachineState::Terminated;
         Ok(())
     }
 
     /// Back to the state right after instantiation, with the default parameters.
-    pub fn reset(&mut self) -> ValveResult<()> {
+    pub fn reset(&mut self) -> CallResult<()> {
         self.require(Call::Reset)?;
         *self = Self::for_interface(self.interface);
         Ok(())
@@ -336,7 +339,7 @@ impl Slave {
 
     /// Finds a variable and checks that it may be set now.
     #[inline]
-    fn settable(&self, vr: u32, var_type: VarType) -> ValveResult<&'static Variable> {
+    fn settable(&self, vr: u32, var_type: VarType) -> CallResult<&'static Variable> {
         let Some(var) = variables::find(vr, var_type) else {
             return Err(Refusal::UnknownReference { vr, var_type });
         };
@@ -358,7 +361,7 @@ impl Slave {
     }
 
     #[inline]
-    fn lengths_match(vrs: usize, values: usize) -> ValveResult<()> {
+    fn lengths_match(vrs: usize, values: usize) -> CallResult<()> {
         if vrs == values {
             Ok(())
         } else {
@@ -388,7 +391,7 @@ impl Slave {
 
     /// Sets Reals; all or nothing: every entry is checked before any is stored.
     #[inline]
-    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> CallResult<()> {
         self.require(Call::SetReal)?;
         Self::lengths_match(vrs.len(), values.len())?;
         // One value, the usual call, is checked and stored in one pass.
@@ -400,7 +403,7 @@ impl Slave {
     }
 
     #[inline(never)]
-    fn set_several_reals(&mut self, vrs: &[u32], values: &[f64]) -> ValveResult<()> {
+    fn set_several_reals(&mut self, vrs: &[u32], values: &[f64]) -> CallResult<()> {
         for (&vr, &value) in vrs.iter().zip(values) {
             self.real_to_set(vr, value)?;
         }
@@ -412,7 +415,7 @@ impl Slave {
 
     /// Where a Real goes, once the variable may be set now and the value fits it.
     #[inline]
-    fn real_to_set(&mut self, vr: u32, value: f64) -> ValveResult<&mut f64> {
+    fn real_to_set(&mut self, vr: u32, value: f64) -> CallResult<&mut f64> {
         let var = self.settable(vr, VarType::Real)?;
         check_range(var, value)?;
         self.real_slot(vr).ok_or(Refusal::Unsettable { var })
@@ -425,7 +428,7 @@ impl Slave {
         vrs: &[u32],
         orders: &[i32],
         values: &[f64],
-    ) -> ValveResult<()> {
+    ) -> CallResult<()> {
         self.require(Call::SetRealInputDerivatives)?;
         Self::lengths_match(vrs.len(), values.len())?;
         Self::lengths_match(vrs.len(), orders.len())?;
@@ -446,7 +449,7 @@ impl Slave {
         Ok(())
     }
 
-    pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> ValveResult<()> {
+    pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> CallResult<()> {
         self.require(Call::SetInteger)?;
         Self::lengths_match(vrs.len(), values.len())?;
         for (&vr, &value) in vrs.iter().zip(values) {
@@ -464,7 +467,7 @@ impl Slave {
         Ok(())
     }
 
-    pub fn set_booleans(&mut self, vrs: &[u32], values: &[bool]) -> ValveResult<()> {
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &[bool]) -> CallResult<()> {
         self.require(Call::SetBoolean)?;
         Self::lengths_match(vrs.len(), values.len())?;
         // No Boolean is settable: this names the variable or reports the unknown reference.
@@ -525,7 +528,7 @@ impl Slave {
         values: &mut [T],
         var_type: VarType,
         read: impl Fn(u32) -> Option<T>,
-    ) -> ValveResult<()> {
+    ) -> CallResult<()> {
         Self::lengths_match(vrs.len(), values.len())?;
         let read_one = |vr: u32, value: &mut T| match read(vr) {
             Some(v) => {
@@ -541,14 +544,14 @@ impl Slave {
     }
 
     #[inline]
-    pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> ValveResult<()> {
+    pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> CallResult<()> {
         self.require(Call::GetReal)?;
         Self::get(vrs, values, VarType::Real, |vr| self.real(vr))
     }
 
     /// [`Self::get_reals`] where time, the independent variable FMI 3.0 declares, is a Real too.
     #[inline]
-    pub fn get_reals_and_time(&self, vrs: &[u32], values: &mut [f64]) -> ValveResult<()> {
+    pub fn get_reals_and_time(&self, vrs: &[u32], values: &mut [f64]) -> CallResult<()> {
         self.require(Call::GetReal)?;
         Self::get(vrs, values, VarType::Real, |vr| {
             if vr == vr::TIME {
@@ -559,12 +562,12 @@ impl Slave {
         })
     }
 
-    pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> ValveResult<()> {
+    pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> CallResult<()> {
         self.require(Call::GetInteger)?;
         Self::get(vrs, values, VarType::Integer, |vr| self.integer(vr))
     }
 
-    pub fn get_booleans(&self, vrs: &[u32], values: &mut [bool]) -> ValveResult<()> {
+    pub fn get_booleans(&self, vrs: &[u32], values: &mut [bool]) -> CallResult<()> {
         self.require(Call::GetBoolean)?;
         Self::get(vrs, values, VarType::Boolean, |vr| self.boolean(vr))
     }
@@ -580,7 +583,7 @@ impl Slave {
         t: f64,
         h: f64,
         mut on_event: impl FnMut(StepEvent),
-    ) -> ValveResult<()> {
+    ) -> CallResult<()> {
         self.check_step(t, h)?;
         let samples = if self.ts > 0.0 {
             // From the FMU's own time, which t matches: a step takes the instants the last
@@ -611,14 +614,14 @@ impl Slave {
 
     /// The checks of a step before its samples are known (see [`Self::do_step`]).
     #[inline]
-    fn check_step(&self, t: f64, h: f64) -> ValveResult<()> {
+    fn check_step(&self, t: f64, h: f64) -> CallResult<()> {
         self.require(Call::DoStep)?;
         self.check_step_arguments(t, h)
     }
 
     /// The checks of a step that depend on its arguments (see [`Self::check_step`]).
     #[inline]
-    fn check_step_arguments(&self, t: f64, h: f64) -> ValveResult<()> {
+    fn check_step_arguments(&self, t: f64, h: f64) -> CallResult<()> {
         self.check_step_timing(t, h)?;
         self.check_step_end(t, h)?;
         self.check_op(t)
@@ -626,7 +629,7 @@ impl Slave {
 
     /// A step of h > 0 from the FMU's time (see [`Self::check_step`]).
     #[inline]
-    fn check_step_timing(&self, t: f64, h: f64) -> ValveResult<()> {
+    fn check_step_timing(&self, t: f64, h: f64) -> CallResult<()> {
         // A NaN h or t fails both tests.
         let positive = h > 0.0;
         if !positive {
@@ -643,7 +646,7 @@ impl Slave {
     /// by one compare ([`StopTime::admits`]). Without a stop time nothing else bounds the end:
     /// an infinite time would make every later communication point match.
     #[inline]
-    fn check_step_end(&self, t: f64, h: f64) -> ValveResult<()> {
+    fn check_step_end(&self, t: f64, h: f64) -> CallResult<()> {
         let end = t + h;
         if !self.stop_time.admits(end) {
             return Err(match self.stop_time.get() {
@@ -658,7 +661,7 @@ impl Slave {
 
     /// A finite OP for the step from t (see [`Self::check_step`]).
     #[inline]
-    fn check_op(&self, t: f64) -> ValveResult<()> {
+    fn check_op(&self, t: f64) -> CallResult<()> {
         if !self.op.is_finite() {
             return Err(Refusal::OpNotFinite { op: self.op, t });
         }
@@ -668,7 +671,7 @@ impl Slave {
     /// The checks of an extrapolated OP (an input derivative with Ts > 0) over `samples`
     /// samples of a step of `h`.
     #[inline]
-    fn check_extrapolation(&self, h: f64, samples: i64) -> ValveResult<()> {
+    fn check_extrapolation(&self, h: f64, samples: i64) -> CallResult<()> {
         let (op, slope, ts) = (self.op, self.op_slope, self.ts);
         if slope != 0.0 && ts > 0.0 {
             if !(op + slope * h).is_finite() {
@@ -702,13 +705,13 @@ impl Slave {
     }
 
     /// Copies everything an FMU state must hold.
-    pub fn snapshot(&self) -> Slave {
+    pub fn snapshot(&self) -> Instance {
         self.clone()
     }
 
     /// Puts a snapshot back; the machine state comes with it. A state of the other interface
     /// is refused: its machine states mean nothing here.
-    pub fn restore(&mut self, snapshot: &Slave) -> ValveResult<()> {
+    pub fn restore(&mut self, snapshot: &Instance) -> CallResult<()> {
         if snapshot.interface != self.interface {
             return Err(Refusal::StateOfOtherInterface {
                 saved: snapshot.interface,
@@ -726,18 +729,18 @@ mod tests {
 
     #[test]
     fn every_variable_of_the_table_is_read_and_every_settable_one_stored() {
-        let mut slave = initialised(40.0);
+        let mut instance = initialised(40.0);
         for var in variables::VARIABLES {
             let readable = match var.var_type {
-                VarType::Real => slave.real(var.vr).is_some(),
-                VarType::Integer => slave.integer(var.vr).is_some(),
-                VarType::Boolean => slave.boolean(var.vr).is_some(),
+                VarType::Real => instance.real(var.vr).is_some(),
+                VarType::Integer => instance.integer(var.vr).is_some(),
+                VarType::Boolean => instance.boolean(var.vr).is_some(),
             };
             assert!(readable, "{} has no getter", var.name);
             if var.causality != Causality::Output {
                 let stored = match var.var_type {
-                    VarType::Real => slave.real_slot(var.vr).is_some(),
-                    VarType::Integer => slave.integer_slot(var.vr).is_some(),
+                    VarType::Real => instance.real_slot(var.vr).is_some(),
+                    VarType::Integer => instance.integer_slot(var.vr).is_some(),
                     VarType::Boolean => false,
                 };
                 assert!(stored, "{} can be set but has no storage", var.name);
@@ -752,10 +755,10 @@ mod tests {
             let input = variables::find(vr, VarType::Real)
                 .is_some_and(|var| var.causality == Causality::Input);
             if input {
-                let mut slave = initialised(40.0);
+                let mut instance = initialised(40.0);
                 for value in [0.0, -5.0, 1e300, f64::NAN, f64::INFINITY] {
                     assert!(
-                        slave.set_reals(&[vr], &[value]).is_ok(),
+                        instance.set_reals(&[vr], &[value]).is_ok(),
                         "vr {vr} = {value}"
                     );
                 }
@@ -765,13 +768,16 @@ mod tests {
 
     #[test]
     fn parameter_ranges_come_from_the_table() {
-        let mut slave = Slave::new();
-        let err = slave.set_reals(&[vr::TS], &[-0.5]).unwrap_err().to_string();
+        let mut instance = Instance::new();
+        let err = instance
+            .set_reals(&[vr::TS], &[-0.5])
+            .unwrap_err()
+            .to_string();
         assert!(
             err.contains("Ts = -0.5 is invalid") && err.contains(">= 0"),
             "{err}"
         );
-        let err = slave
+        let err = instance
             .set_integers(&[vr::MODEL], &[6])
             .unwrap_err()
             .to_string();
@@ -779,93 +785,96 @@ mod tests {
             err.contains(">= 1 and <= 5") && err.contains("5 choudhury"),
             "{err}"
         );
-        assert!(slave.set_integers(&[vr::MODEL], &[5]).is_ok());
+        assert!(instance.set_integers(&[vr::MODEL], &[5]).is_ok());
         assert!(
-            slave.set_reals(&[vr::FD], &[f64::NAN]).is_err(),
+            instance.set_reals(&[vr::FD], &[f64::NAN]).is_err(),
             "finite parameters"
         );
         assert!(
-            slave.set_reals(&[vr::OP], &[f64::NAN]).is_ok(),
+            instance.set_reals(&[vr::OP], &[f64::NAN]).is_ok(),
             "inputs: refused at the sample"
         );
     }
 
-    fn initialised(op: f64) -> Slave {
-        let mut slave = Slave::new();
-        slave.setup_experiment(0.0, None).unwrap();
-        slave.enter_initialization_mode().unwrap();
-        slave.set_reals(&[vr::OP], &[op]).unwrap();
-        slave.exit_initialization_mode().unwrap();
-        slave
+    fn initialised(op: f64) -> Instance {
+        let mut instance = Instance::new();
+        instance.setup_experiment(0.0, None).unwrap();
+        instance.enter_initialization_mode().unwrap();
+        instance.set_reals(&[vr::OP], &[op]).unwrap();
+        instance.exit_initialization_mode().unwrap();
+        instance
     }
 
-    fn mv(slave: &Slave) -> f64 {
+    fn mv(instance: &Instance) -> f64 {
         let mut out = [0.0];
-        slave.get_reals(&[vr::MV], &mut out).unwrap();
+        instance.get_reals(&[vr::MV], &mut out).unwrap();
         out[0]
     }
 
     #[test]
     fn rests_at_initial_op_and_samples_op_of_t() {
-        let mut slave = initialised(120.0);
-        assert_eq!(mv(&slave), 100.0);
-        slave.set_reals(&[vr::OP], &[50.0]).unwrap();
-        slave.do_step(0.0, 0.01, |_| {}).unwrap();
+        let mut instance = initialised(120.0);
+        assert_eq!(mv(&instance), 100.0);
+        instance.set_reals(&[vr::OP], &[50.0]).unwrap();
+        instance.do_step(0.0, 0.01, |_| {}).unwrap();
         // 100 -> 50 is a pent-up 50 > fs = 32.22: slips to 50 + fd.
-        assert!((mv(&slave) - (50.0 + DEFAULT_FD)).abs() < 1e-12);
-        assert!((slave.time() - 0.01).abs() < 1e-15);
+        assert!((mv(&instance) - (50.0 + DEFAULT_FD)).abs() < 1e-12);
+        assert!((instance.time() - 0.01).abs() < 1e-15);
     }
 
     #[test]
     fn bad_calls_are_refused_and_change_nothing() {
-        let mut slave = initialised(10.0);
-        let before = slave.clone();
+        let mut instance = initialised(10.0);
+        let before = instance.clone();
         assert!(
-            slave.set_reals(&[vr::FS], &[1.0]).is_err(),
+            instance.set_reals(&[vr::FS], &[1.0]).is_err(),
             "fixed after init"
         );
-        assert!(slave.set_reals(&[vr::MV], &[1.0]).is_err(), "output");
-        assert!(slave.set_reals(&[99], &[1.0]).is_err(), "unknown");
+        assert!(instance.set_reals(&[vr::MV], &[1.0]).is_err(), "output");
+        assert!(instance.set_reals(&[99], &[1.0]).is_err(), "unknown");
         assert!(
-            slave.set_reals(&[vr::OP, vr::FS], &[5.0, 1.0]).is_err(),
+            instance.set_reals(&[vr::OP, vr::FS], &[5.0, 1.0]).is_err(),
             "all or nothing"
         );
-        assert!(slave.do_step(0.0, 0.0, |_| {}).is_err());
-        assert!(slave.do_step(0.0, f64::NAN, |_| {}).is_err());
-        assert!(slave.do_step(1.0, 0.01, |_| {}).is_err(), "wrong time");
-        assert!(slave.exit_initialization_mode().is_err(), "out of sequence");
-        assert_eq!(slave, before);
-        slave.set_reals(&[vr::OP], &[f64::NAN]).unwrap();
+        assert!(instance.do_step(0.0, 0.0, |_| {}).is_err());
+        assert!(instance.do_step(0.0, f64::NAN, |_| {}).is_err());
+        assert!(instance.do_step(1.0, 0.01, |_| {}).is_err(), "wrong time");
+        assert!(
+            instance.exit_initialization_mode().is_err(),
+            "out of sequence"
+        );
+        assert_eq!(instance, before);
+        instance.set_reals(&[vr::OP], &[f64::NAN]).unwrap();
         // NaN != NaN, so compare the printed state.
-        let with_nan = format!("{slave:?}");
-        let message = slave.do_step(0.0, 0.01, |_| {}).unwrap_err().to_string();
+        let with_nan = format!("{instance:?}");
+        let message = instance.do_step(0.0, 0.01, |_| {}).unwrap_err().to_string();
         assert!(message.contains("OP = NaN"), "{message}");
-        assert_eq!(format!("{slave:?}"), with_nan);
+        assert_eq!(format!("{instance:?}"), with_nan);
     }
 
     #[test]
     fn parameters_are_checked() {
-        let mut slave = Slave::new();
-        assert!(slave.set_reals(&[vr::FS], &[-1.0]).is_err());
-        assert!(slave.set_reals(&[vr::FD], &[f64::INFINITY]).is_err());
-        assert!(slave.set_integers(&[vr::MODEL], &[6]).is_err());
-        slave.set_reals(&[vr::FS, vr::FD], &[1.0, 2.0]).unwrap();
-        slave.enter_initialization_mode().unwrap();
-        let message = slave.exit_initialization_mode().unwrap_err().to_string();
+        let mut instance = Instance::new();
+        assert!(instance.set_reals(&[vr::FS], &[-1.0]).is_err());
+        assert!(instance.set_reals(&[vr::FD], &[f64::INFINITY]).is_err());
+        assert!(instance.set_integers(&[vr::MODEL], &[6]).is_err());
+        instance.set_reals(&[vr::FS, vr::FD], &[1.0, 2.0]).unwrap();
+        instance.enter_initialization_mode().unwrap();
+        let message = instance.exit_initialization_mode().unwrap_err().to_string();
         assert!(message.contains("exceeds fs"), "{message}");
-        assert_eq!(slave.state(), MachineState::InitializationMode);
-        slave.set_reals(&[vr::FD], &[0.5]).unwrap();
-        slave.exit_initialization_mode().unwrap();
+        assert_eq!(instance.state(), MachineState::InitializationMode);
+        instance.set_reals(&[vr::FD], &[0.5]).unwrap();
+        instance.exit_initialization_mode().unwrap();
     }
 
     #[test]
     fn stop_time_is_enforced() {
-        let mut slave = Slave::new();
-        slave.setup_experiment(0.0, Some(0.02)).unwrap();
-        slave.enter_initialization_mode().unwrap();
-        slave.exit_initialization_mode().unwrap();
-        slave.do_step(0.0, 0.01, |_| {}).unwrap();
-        slave.do_step(0.01, 0.01, |_| {}).unwrap();
-        assert!(slave.do_step(0.02, 0.01, |_| {}).is_err());
+        let mut instance = Instance::new();
+        instance.setup_experiment(0.0, Some(0.02)).unwrap();
+        instance.enter_initialization_mode().unwrap();
+        instance.exit_initialization_mode().unwrap();
+        instance.do_step(0.0, 0.01, |_| {}).unwrap();
+        instance.do_step(0.01, 0.01, |_| {}).unwrap();
+        assert!(instance.do_step(0.02, 0.01, |_| {}).is_err());
     }
 }

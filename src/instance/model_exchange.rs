@@ -1,7 +1,7 @@
 //! The valve's Model Exchange side: the master's time, the modes, and the event iteration that
 //! takes the samples at the time events n·Ts.
 
-use super::{Instants, Refusal, Slave, StepEvent, ValveResult, time_tolerance};
+use super::{CallResult, Instance, Instants, Refusal, StepEvent, time_tolerance};
 use crate::state_machine::{Call, MachineState};
 
 /// What an event iteration reports: the valve has no continuous states and never asks to
@@ -11,9 +11,9 @@ pub struct EventInfo {
     pub next_event_time: f64,
 }
 
-impl Slave {
+impl Instance {
     /// The master's time; never back before the last event.
-    pub fn set_time(&mut self, time: f64) -> ValveResult<()> {
+    pub fn set_time(&mut self, time: f64) -> CallResult<()> {
         self.require(Call::SetTime)?;
         if !time.is_finite() || time < self.sampled_until - time_tolerance(self.sampled_until) {
             return Err(Refusal::TimeBeforeLastEvent {
@@ -25,26 +25,26 @@ impl Slave {
         Ok(())
     }
 
-    pub fn enter_event_mode(&mut self) -> ValveResult<()> {
+    pub fn enter_event_mode(&mut self) -> CallResult<()> {
         self.require(Call::EnterEventMode)?;
         self.state = MachineState::EventMode;
         Ok(())
     }
 
-    pub fn enter_continuous_time_mode(&mut self) -> ValveResult<()> {
+    pub fn enter_continuous_time_mode(&mut self) -> CallResult<()> {
         self.require(Call::EnterContinuousTimeMode)?;
         self.state = MachineState::ContinuousTimeMode;
         Ok(())
     }
 
     /// Model Exchange: an integrator step is done; nothing happens between events.
-    pub fn completed_integrator_step(&mut self) -> ValveResult<()> {
+    pub fn completed_integrator_step(&mut self) -> CallResult<()> {
         self.require(Call::CompletedIntegratorStep)
     }
 
     /// The ME functions on continuous states and event indicators, of which the valve has
     /// none: allowed in their states, and only with zero elements.
-    pub fn no_continuous_states(&self, call: Call, n: usize) -> ValveResult<()> {
+    pub fn no_continuous_states(&self, call: Call, n: usize) -> CallResult<()> {
         self.require(call)?;
         if n != 0 {
             return Err(Refusal::ContinuousStates { n });
@@ -58,7 +58,7 @@ impl Slave {
     pub fn new_discrete_states(
         &mut self,
         mut on_event: impl FnMut(StepEvent),
-    ) -> ValveResult<EventInfo> {
+    ) -> CallResult<EventInfo> {
         self.require(Call::NewDiscreteStates)?;
         let (from, to, ts, op) = (self.sampled_until, self.time, self.ts, self.op);
         let Some(samples) = self.samples.samples(from, to, ts) else {

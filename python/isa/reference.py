@@ -168,10 +168,6 @@ def _mv_only(trace):
     return mv
 
 
-revised, two_layer, he, kano, choudhury = (
-    _mv_only(t) for t in (revised_trace, two_layer_trace, he_trace, kano_trace, choudhury_trace))
-
-
 # The one table of models on the Python side: the FMU's `model` code, the model's name, and its
 # transcription above (MV and stuck). Everything else (suite.MODELS, the report, the tests) is
 # derived from it.
@@ -185,4 +181,6 @@ TABLE = (
 TRACES = {code: trace for code, _, trace in TABLE}
 MODELS = {code: _mv_only(trace) for code, _, trace in TABLE}
 NAMES = {code: name for code, name, _ in TABLE}
+# The MV alone by name, as the tests call them (the same functions as MODELS').
+revised, two_layer, he, kano, choudhury = (MODELS[code] for code, _, _ in TABLE)
 

@@ -103,23 +103,22 @@ pub fn index_html(points: &[(f64, f64)], guid: &str, version: Version) -> String
         Version::Fmi2 => PLATFORMS
             .iter()
             .flat_map(|p| {
-                let triples: Vec<&str> = p.slices.iter().map(|s| s.triple).collect();
-                let joined = format!(
-                    "<tr><td><code>binaries/{}</code></td><td>{}</td><td>{}</td></tr>\n",
-                    p.folder,
-                    triples.join(" + "),
-                    p.minimum_os
-                );
-                let alone = p.slices.iter().filter_map(move |s| {
-                    s.fmi2_folder.map(|folder| {
-                        format!(
-                            "<tr><td><code>binaries/{folder}</code></td><td>{} (the same slice \
-                             alone)</td><td>{}</td></tr>\n",
-                            s.triple, p.minimum_os
-                        )
-                    })
-                });
-                std::iter::once(joined).chain(alone)
+                p.fmi2_folders().map(move |(folder, slice)| {
+                    let built_for = match slice {
+                        None => p
+                            .slices
+                            .iter()
+                            .map(|s| s.triple)
+                            .collect::<Vec<_>>()
+                            .join(" + "),
+                        Some(i) => format!("{} (the same slice alone)", p.slices[i].triple),
+                    };
+                    format!(
+                        "<tr><td><code>binaries/{folder}</code></td><td>{built_for}</td>\
+                         <td>{}</td></tr>\n",
+                        p.minimum_os
+                    )
+                })
             })
             .collect(),
         Version::Fmi3 => PLATFORMS

@@ -148,26 +148,11 @@ fn main() -> Result<(), Box<dyn Error>> {
     let fmi2_binaries = libraries
         .iter()
         .flat_map(|(platform, library)| {
-            let joined = (
-                format!(
-                    "binaries/{}/{MODEL_IDENTIFIER}.{}",
-                    platform.folder, platform.suffix
-                ),
-                library.joined.as_slice(),
-            );
-            let alone = platform
-                .slices
-                .iter()
-                .zip(&library.slices)
-                .filter_map(|(slice, bytes)| {
-                    slice.fmi2_folder.map(|folder| {
-                        (
-                            format!("binaries/{folder}/{MODEL_IDENTIFIER}.{}", platform.suffix),
-                            bytes.as_slice(),
-                        )
-                    })
-                });
-            std::iter::once(joined).chain(alone)
+            platform.fmi2_folders().map(|(folder, slice)| {
+                let bytes = slice.map_or(&library.joined, |i| &library.slices[i]);
+                let path = format!("binaries/{folder}/{MODEL_IDENTIFIER}.{}", platform.suffix);
+                (path, bytes.as_slice())
+            })
         })
         .collect::<Vec<_>>();
     let fmu_path = fmu_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));

@@ -136,6 +136,16 @@ pub const PLATFORMS: &[Platform] = &[
 ];
 
 /// The platform of the machine the packager runs on (for a quick local build).
+impl Platform {
+    /// The FMI 2.0 archive's folders for this platform: its own (the joined file, `None`), then
+    /// each slice FMI 2.0.4 names a folder for (`Some` of the slice's index).
+    pub fn fmi2_folders(&self) -> impl Iterator<Item = (&'static str, Option<usize>)> + '_ {
+        let alone = self.slices.iter().enumerate();
+        std::iter::once((self.folder, None))
+            .chain(alone.filter_map(|(i, s)| s.fmi2_folder.map(|folder| (folder, Some(i)))))
+    }
+}
+
 pub fn host() -> Option<&'static Platform> {
     let triple = match (std::env::consts::ARCH, std::env::consts::OS) {
         ("x86_64", "linux") => "x86_64-unknown-linux-gnu",

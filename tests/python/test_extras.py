@@ -54,3 +54,22 @@ def test_each_command_names_its_extra(tmp_path, modules, argv, message):
     assert result.stderr.splitlines() == [f"{message}: pip install 'stictionvalve[" +
                                           message.split("[")[1].split("]")[0] + "]'"]
     assert not (tmp_path / "x").exists(), "nothing written"
+
+
+def test_the_extras_modules_are_pyprojects():
+    # extras.EXTRAS names the import modules of each extra that pyproject.toml declares.
+    import tomllib
+    from pathlib import Path
+
+    from stictionvalve.extras import EXTRAS
+
+    pyproject = Path(__file__).resolve().parents[2] / "stictionvalve-py" / "pyproject.toml"
+    declared = tomllib.loads(pyproject.read_text())["project"]["optional-dependencies"]
+    modules = {"dask[distributed]": ("dask", "distributed")}
+    for extra, requirements in declared.items():
+        if extra == "all":
+            assert requirements == ["stictionvalve[fit,sweep,fmu]"]
+            continue
+        names = [m for r in requirements for m in modules.get(r, (r,))]
+        assert tuple(names) == EXTRAS[extra], extra
+    assert set(declared) - {"all"} == set(EXTRAS)

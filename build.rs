@@ -1,4 +1,4 @@
-//! Restricts the cdylib's exports to the FMI functions of `src/exported_functions.rs`: rustc
+//! Restricts the cdylib's exports to the FMI functions of `src/interface/exported_functions.rs`: rustc
 //! exports every `#[no_mangle]` item of every dependency (fmi-sys has a `callback_log`), and
 //! zig's Mach-O linker ignores rustc's own export list. Windows is handled by the packager's
 //! linker wrapper (`packaging/link/`), since a PE `.def` list cannot be narrowed by a second one.
@@ -7,13 +7,13 @@ use std::env;
 use std::fs;
 use std::path::PathBuf;
 
-include!("src/exported_functions.rs");
+include!("src/interface/exported_functions.rs");
 
 /// `#[no_mangle]` items of dependencies that rustc would export: fmi-sys's logger helper.
 const HIDDEN_DEPENDENCY_SYMBOLS: [&str; 1] = ["callback_log"];
 
 fn main() {
-    println!("cargo:rerun-if-changed=src/exported_functions.rs");
+    println!("cargo:rerun-if-changed=src/interface/exported_functions.rs");
     let out = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     let target_os = env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
     match target_os.as_str() {

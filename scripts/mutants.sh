@@ -17,7 +17,7 @@ export STICTION_PYTHON="$PWD/.venv/bin/python"
 
 declare -A FILES=(
   [model]="crates/valve/src/model/*.rs"
-  [sampling]="src/sampling.rs"
+  [sampling]="src/instance/sampling.rs"
   [instance]="src/instance.rs src/instance/*.rs"
 )
 scopes=("$@")

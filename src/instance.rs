@@ -3,22 +3,26 @@
 //! refusals name the variable and the reason; the FMI layer adds the function's name and only
 //! translates pointers to and from it.
 
-use crate::model::{Friction, ModelKind, Output, Valve};
-use crate::sampling::SampleCache;
-use crate::state_machine::{Call, Interface, MachineState};
-use crate::variables::{
+use crate::instance::modes::{Call, Interface, MachineState};
+use crate::instance::sampling::SampleCache;
+use crate::interface::variables::{
     self, Causality, DEFAULT_FD, DEFAULT_FS, DEFAULT_MODEL, DEFAULT_OP, DEFAULT_TS, VarType,
     Variability, Variable, vr,
 };
+use crate::model::{Friction, ModelKind, Output, Valve};
 
 mod model_exchange;
+pub mod modes;
+pub mod refusal;
+pub mod sampling;
+pub mod saved_state;
 mod stop_time;
 
 pub(crate) use stop_time::StopTime;
 
 pub use model_exchange::EventInfo;
 
-use crate::refusal::{CallResult, Refusal};
+use crate::instance::refusal::{CallResult, Refusal};
 
 /// A parameter's value against the table: finite, and within its min and max where it has
 /// them. Inputs are not checked here: a NaN OP is refused by the sample that would use it.

@@ -3,8 +3,10 @@
 mod common;
 
 use common::xml::{all, elements};
-use stiction_valve::description::model_description_xml;
-use stiction_valve::variables::{self, Causality, LOG_CATEGORIES, Start, VARIABLES, VarType};
+use stiction_valve::interface::description::fmi2::model_description_xml;
+use stiction_valve::interface::variables::{
+    self, Causality, LOG_CATEGORIES, Start, VARIABLES, VarType,
+};
 
 const GENERATED_AT: &str = "2026-12-13T21:30:00Z";
 

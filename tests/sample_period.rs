@@ -3,7 +3,7 @@
 //! and a long step with OP held is counted, not walked.
 
 use stiction_valve::instance::{Instance, StepEvent};
-use stiction_valve::variables::vr;
+use stiction_valve::interface::variables::vr;
 
 const TS: f64 = 0.01;
 

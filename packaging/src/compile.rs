@@ -7,7 +7,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use stiction_valve::exported_functions::fmi_functions;
+use stiction_valve::interface::exported_functions::fmi_functions;
 
 use crate::macho;
 use crate::platforms::{Linker, Platform, Slice};

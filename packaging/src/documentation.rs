@@ -4,8 +4,8 @@
 //! stiction signature (inline SVG).
 
 use crate::platforms::PLATFORMS;
+use stiction_valve::interface::variables::{Start, VARIABLES, VarType};
 use stiction_valve::model::ModelKind;
-use stiction_valve::variables::{Start, VARIABLES, VarType};
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;")

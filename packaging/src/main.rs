@@ -22,10 +22,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use stiction_valve::description::model_description_xml;
-use stiction_valve::description3;
-use stiction_valve::exported_functions::{FMI2_FUNCTIONS, FMI3_FUNCTIONS, fmi_functions};
-use stiction_valve::variables::{MODEL_IDENTIFIER, guid};
+use stiction_valve::interface::description::fmi2::model_description_xml;
+use stiction_valve::interface::description::fmi3;
+use stiction_valve::interface::exported_functions::{
+    FMI2_FUNCTIONS, FMI3_FUNCTIONS, fmi_functions,
+};
+use stiction_valve::interface::variables::{MODEL_IDENTIFIER, guid};
 use zip::write::SimpleFileOptions;
 
 use compile::Toolchain;
@@ -168,7 +170,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     )?;
     fs::write(fmu_dir.join("modelDescription.xml"), &xml)?;
     // FMI 3.0: the same binaries, one folder per architecture (platform tuple).
-    let xml3 = description3::model_description_xml(&generated.xml_date_time())?;
+    let xml3 = fmi3::model_description_xml(&generated.xml_date_time())?;
     let fmi3_binaries = libraries
         .iter()
         .flat_map(|(platform, library)| {

@@ -2,7 +2,7 @@
 //! takes the samples at the time events n·Ts.
 
 use super::{CallResult, Instance, Instants, Refusal, StepEvent, time_tolerance};
-use crate::state_machine::{Call, MachineState};
+use crate::instance::modes::{Call, MachineState};
 
 /// What an event iteration reports: the valve has no continuous states and never asks to
 /// iterate or stop, so only the next time event is news.

@@ -108,7 +108,7 @@ pub fn messages_of(name: &str) -> Vec<String> {
 }
 
 pub fn guid() -> CString {
-    CString::new(stiction_valve::variables::guid()).expect("no NUL")
+    CString::new(stiction_valve::interface::variables::guid()).expect("no NUL")
 }
 
 /// One instance of the FMU, freed on drop.

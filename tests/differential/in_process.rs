@@ -224,7 +224,7 @@ impl Version for Fmi3 {
 
 /// A fresh FMI 2.0 and FMI 3.0 Co-Simulation instance of the valve, freed on drop.
 pub fn instances() -> (Fmi2, Fmi3) {
-    let guid = CString::new(stiction_valve::variables::guid()).unwrap_or_default();
+    let guid = CString::new(stiction_valve::interface::variables::guid()).unwrap_or_default();
     let callbacks = fmi2CallbackFunctions {
         logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
         allocateMemory: None,

@@ -13,7 +13,7 @@ use fmi_sys::fmi2::{
 };
 use fmi_sys::fmi3::{fmi3InstanceEnvironment, fmi3LogMessageCallback};
 
-use crate::variables::LOG_CATEGORIES;
+use crate::interface::variables::LOG_CATEGORIES;
 
 pub const EVENTS: &str = "logEvents";
 /// EVENTS' place in [`LOG_CATEGORIES`], so that the per-step check compares no strings.

@@ -7,7 +7,7 @@ use fmi_sys::fmi3::{
     fmi3ValueReference,
 };
 
-use crate::fmi::component::unsupported_call;
+use crate::ffi::guard::unsupported_call;
 
 const NO_CLOCKS: &str = "StictionValve has no clocks (its samples are time events)";
 

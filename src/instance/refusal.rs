@@ -6,9 +6,9 @@
 use std::fmt;
 
 use crate::instance::MAX_VARYING_SAMPLES_PER_STEP;
+use crate::instance::modes::{Interface, MachineState};
+use crate::interface::variables::{VarType, Variable, vr};
 use crate::model::{FrictionError, ModelKind};
-use crate::state_machine::{Interface, MachineState};
-use crate::variables::{VarType, Variable, vr};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Refusal {

@@ -1,7 +1,7 @@
 //! The FMI 2.0 and FMI 3.0 names of the calls the core knows: the FMI layer puts them in front
 //! of every message, so the core's messages never name a function of one FMI version.
 
-use crate::state_machine::Call;
+use crate::instance::modes::Call;
 
 /// The FMI version an instance was made through: which names its messages use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,7 +106,7 @@ pub fn fmi3_name(call: Call) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::exported_functions::FMI2_FUNCTIONS;
+    use crate::interface::exported_functions::FMI2_FUNCTIONS;
 
     #[test]
     fn every_name_is_an_exported_function_with_the_core_name_in_it() {

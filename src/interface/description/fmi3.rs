@@ -6,12 +6,12 @@
 
 use serde::Serialize;
 
-use crate::description::{
+use crate::interface::description::{
     DefaultExperiment, LogCategories, Provenance, UnitDefinitions, ValueAttributes, VariableHeader,
     default_experiment, log_categories, provenance, unit_definitions, value_attributes,
     variable_header,
 };
-use crate::variables::{
+use crate::interface::variables::{
     self, Causality, INDEPENDENT, MODEL_IDENTIFIER, MODEL_NAME, PERCENT, SECOND, VARIABLES,
     VarType, Variable,
 };

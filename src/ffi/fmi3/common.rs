@@ -10,14 +10,14 @@ use fmi_sys::fmi3::{
     fmi3String, fmi3ValueReference,
 };
 
-use crate::fmi::component::{Component, guard, slice};
-use crate::fmi::logger::{Callback, Logger};
-use crate::fmi::names::{FmiVersion, fmi3_name};
-use crate::fmi::states;
+use crate::ffi::fmu_states as states;
+use crate::ffi::guard::{Component, guard, slice};
+use crate::ffi::logger::{Callback, Logger};
+use crate::ffi::names::{FmiVersion, fmi3_name};
 use crate::instance::Instance;
-use crate::refusal::Refusal;
-use crate::state_machine::{Call, Interface};
-use crate::variables;
+use crate::instance::modes::{Call, Interface};
+use crate::instance::refusal::Refusal;
+use crate::interface::variables;
 
 /// A C string argument as text; `None` for NULL.
 ///
@@ -257,7 +257,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: the FMI 2.0 function does the same on the same instance type.
-    unsafe { crate::fmi::exports::fmi2ExitInitializationMode(instance) }
+    unsafe { crate::ffi::fmi2::common::fmi2ExitInitializationMode(instance) }
 }
 
 /// # Safety
@@ -265,7 +265,7 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> f
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: as above.
-    unsafe { crate::fmi::model_exchange::fmi2EnterEventMode(instance) }
+    unsafe { crate::ffi::fmi2::model_exchange::fmi2EnterEventMode(instance) }
 }
 
 /// # Safety
@@ -273,7 +273,7 @@ pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Statu
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: as above.
-    unsafe { crate::fmi::exports::fmi2Terminate(instance) }
+    unsafe { crate::ffi::fmi2::common::fmi2Terminate(instance) }
 }
 
 /// # Safety
@@ -281,7 +281,7 @@ pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: as above.
-    unsafe { crate::fmi::exports::fmi2Reset(instance) }
+    unsafe { crate::ffi::fmi2::common::fmi2Reset(instance) }
 }
 
 /// # Safety

@@ -3,10 +3,10 @@
 
 use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2OK};
 
-use super::component::{guarded, slice, slice_mut};
+use crate::ffi::guard::{guarded, slice, slice_mut};
 use crate::instance::Instance;
-use crate::refusal::{CallResult, Refusal};
-use crate::state_machine::Call;
+use crate::instance::modes::Call;
+use crate::instance::refusal::{CallResult, Refusal};
 
 /// The C arguments of a get or set: `nvr` references at `vr`, `values` at `value` (FMI 3.0
 /// passes the count of values; FMI 2.0's is `nvr`), and how a message names the arrays.

@@ -5,20 +5,19 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
-    fmi2Real, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2OK, fmi2StatusKind,
-    fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2Terminated, fmi2String, fmi2Type,
-    fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, fmi2ValueReference,
+    fmi2Real, fmi2Status, fmi2Status_fmi2OK, fmi2String, fmi2Type, fmi2Type_fmi2CoSimulation,
+    fmi2Type_fmi2ModelExchange, fmi2ValueReference,
 };
 
-use super::component::{Component, guard, guarded, slice};
-use super::logger::{Callback, Logger, c_string};
-use super::names::{FmiVersion, fmi2_name};
-use super::states;
-use super::values::{self, Arrays};
-use crate::instance::{Instance, StepEvent};
-use crate::refusal::{CallResult, Refusal};
-use crate::state_machine::{Call, Interface};
-use crate::variables::{self, FMI_VERSION};
+use crate::ffi::fmu_states as states;
+use crate::ffi::guard::{Component, guard, null_argument, slice};
+use crate::ffi::logger::{Callback, Logger, c_string};
+use crate::ffi::names::{FmiVersion, fmi2_name};
+use crate::ffi::values::{self, Arrays};
+use crate::instance::Instance;
+use crate::instance::modes::{Call, Interface};
+use crate::instance::refusal::CallResult;
+use crate::interface::variables::{self, FMI_VERSION};
 
 /// A C string argument as text; `None` for NULL.
 ///
@@ -31,12 +30,6 @@ unsafe fn text(s: fmi2String) -> Option<String> {
         // SAFETY: non-null and NUL-terminated as the FMI standard requires.
         Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
     }
-}
-
-#[cold]
-#[inline(never)]
-pub(super) fn null_argument(component: &mut Component, what: &'static str) -> fmi2Status {
-    component.refused(Refusal::NullArgument { what })
 }
 
 #[unsafe(no_mangle)]
@@ -412,7 +405,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     unsafe { states::deserialize(c, bytes.cast(), size, state) }
 }
 
-fn unsupported(component: &mut Component, why: &str) -> fmi2Status {
+pub(super) fn unsupported(component: &mut Component, why: &str) -> fmi2Status {
     component.fail(&format!("not supported: {why}"))
 }
 
@@ -433,199 +426,5 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             component,
             "providesDirectionalDerivative is false (MV has no feedthrough)",
         )
-    })
-}
-
-/// # Safety
-/// `c` is NULL or an instance of this FMU.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    guard(c, Call::SetRealInputDerivatives, |component| {
-        // SAFETY: the master passes arrays of nvr elements.
-        let (Some(vrs), Some(orders), Some(values)) = (
-            unsafe { slice(vr, nvr) },
-            unsafe { slice(order, nvr) },
-            unsafe { slice(value, nvr) },
-        ) else {
-            return null_argument(component, "vr, order or value");
-        };
-        let result = component
-            .instance
-            .set_input_derivatives(vrs, orders, values);
-        component.status(result)
-    })
-}
-
-/// # Safety
-/// `c` is NULL or an instance of this FMU.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
-) -> fmi2Status {
-    guard(c, Call::GetRealOutputDerivatives, |component| {
-        unsupported(component, "maxOutputDerivativeOrder is 0")
-    })
-}
-
-/// # Safety
-/// `c` is NULL or an instance of this FMU.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2DoStep(
-    c: fmi2Component,
-    current_communication_point: fmi2Real,
-    communication_step_size: fmi2Real,
-    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-) -> fmi2Status {
-    let (t, h) = (current_communication_point, communication_step_size);
-    guarded(c, Call::DoStep, |component| {
-        step(component, t, h)?;
-        Ok(fmi2Status_fmi2OK)
-    })
-}
-
-/// The step (t, t + h] of either version, its events logged when the master asked for them.
-pub(super) fn step(component: &mut Component, t: f64, h: f64) -> CallResult<()> {
-    let logger = &component.logger;
-    if logger.events_enabled() {
-        component
-            .instance
-            .do_step(t, h, |event| log_step_event(logger, event))
-    } else {
-        component.instance.do_step(t, h, |_| {})
-    }
-}
-
-/// Logs a step event.
-pub(super) fn log_step_event(logger: &Logger, event: StepEvent) {
-    logger.event(&describe(event));
-}
-
-/// A step event as a log line.
-fn describe(event: StepEvent) -> String {
-    match event {
-        StepEvent::Changed {
-            time,
-            before,
-            after,
-        } => {
-            let what = if after.stuck { "sticks" } else { "breaks away" };
-            format!(
-                "t = {time}: the valve {what}: MV {} -> {} %",
-                before.mv, after.mv
-            )
-        }
-        StepEvent::FixedPoint { time, skipped } => format!(
-            "t = {time}: OP is held and the valve at rest, so the {skipped} samples left in \
-             this step change nothing: skipped"
-        ),
-    }
-}
-
-/// # Safety
-/// `c` is NULL or an instance of this FMU.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    guard(c, Call::CancelStep, |component| {
-        component.fail("there is no step to cancel; fmi2DoStep never returns fmi2Pending")
-    })
-}
-
-/// Checks the state and the output pointer of a status query, then answers it.
-fn status_query<T>(
-    component: &mut Component,
-    value: *mut T,
-    answer: impl FnOnce(&Component) -> Option<T>,
-) -> fmi2Status {
-    // SAFETY: the master passes NULL or a writable pointer.
-    let Some(out) = (unsafe { value.as_mut() }) else {
-        return null_argument(component, "value");
-    };
-    match answer(component) {
-        Some(v) => {
-            *out = v;
-            fmi2Status_fmi2OK
-        }
-        // The standard's answer for information the instance cannot give: steps are synchronous.
-        None => fmi2Status_fmi2Discard,
-    }
-}
-
-/// # Safety
-/// `value` is NULL or writable.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetStatus(
-    c: fmi2Component,
-    _kind: fmi2StatusKind,
-    value: *mut fmi2Status,
-) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
-        status_query(component, value, |_| None)
-    })
-}
-
-/// # Safety
-/// `value` is NULL or writable.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetRealStatus(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
-        status_query(component, value, |component| {
-            (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then(|| component.instance.time())
-        })
-    })
-}
-
-/// # Safety
-/// `value` is NULL or writable.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: fmi2Component,
-    _kind: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
-        status_query(component, value, |_| None)
-    })
-}
-
-/// # Safety
-/// `value` is NULL or writable.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
-        // The FMU never asks the master to stop.
-        status_query(component, value, |_| {
-            (kind == fmi2StatusKind_fmi2Terminated).then_some(0)
-        })
-    })
-}
-
-/// # Safety
-/// `value` is NULL or writable.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: fmi2Component,
-    _kind: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
-        status_query(component, value, |_| None)
     })
 }

@@ -4,11 +4,11 @@
 
 use fmi_sys::fmi2::{fmi2Component, fmi2FMUstate, fmi2Status, fmi2Status_fmi2OK};
 
-use super::component::{Component, guard, slice, slice_mut};
-use super::exports::null_argument;
+use crate::ffi::guard::null_argument;
+use crate::ffi::guard::{Component, guard, slice, slice_mut};
 use crate::instance::Instance;
-use crate::saved_state;
-use crate::state_machine::Call;
+use crate::instance::modes::Call;
+use crate::instance::saved_state;
 
 /// The master's `fmi2FMUstate` variable behind `state`, for the functions that take its address.
 /// A state itself in its place (fmusim 0.0.39 calls `fmi2FreeFMUstate(c, state)`) is refused by

@@ -9,10 +9,10 @@
 //! The interface digest rejects states of another FMU or another interface version; the check
 //! (FNV-1a over all bytes before it) rejects corrupt ones. Every field is validated on reading.
 
+use crate::instance::modes::{Interface, MachineState};
 use crate::instance::{InitialisedValve, Instance, StopTime};
+use crate::interface::variables::{self, fnv1a_128};
 use crate::model::{Friction, ModelKind, Valve};
-use crate::state_machine::{Interface, MachineState};
-use crate::variables::{self, fnv1a_128};
 
 const MAGIC: &[u8; 8] = b"SVSTATE\0";
 /// 2: Ts and the pending input derivative. 3: the interface (Co-Simulation or Model Exchange),
@@ -228,7 +228,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::variables::vr;
+    use crate::interface::variables::vr;
 
     fn stepped() -> Instance {
         let mut instance = Instance::new();

@@ -8,10 +8,10 @@ use fmi_sys::fmi3::{
     fmi3ValueReference,
 };
 
-use crate::fmi::component::{guarded, unsupported_call};
-use crate::fmi::exports::step;
-use crate::refusal::Refusal;
-use crate::state_machine::Call;
+use crate::ffi::guard::{guarded, unsupported_call};
+use crate::ffi::step::step;
+use crate::instance::modes::Call;
+use crate::instance::refusal::Refusal;
 
 /// # Safety
 /// `instance` is NULL or an instance of this FMU; the out-pointers are writable.

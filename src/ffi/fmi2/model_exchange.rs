@@ -5,9 +5,9 @@ use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Component, fmi2EventInfo, fmi2Real, fmi2Status, fmi2Status_fmi2OK,
 };
 
-use super::component::guard;
-use super::exports::log_step_event;
-use crate::state_machine::Call;
+use crate::ffi::guard::guard;
+use crate::ffi::step::log_step_event;
+use crate::instance::modes::Call;
 
 /// # Safety
 /// `c` is NULL or an instance of this FMU.
@@ -118,7 +118,7 @@ macro_rules! no_states {
             _values: $pointer,
             n: usize,
         ) -> ::fmi_sys::fmi2::fmi2Status {
-            $crate::fmi::component::guard(c, $call, |component| {
+            $crate::ffi::guard::guard(c, $call, |component| {
                 let result = component.instance.no_continuous_states($call, n);
                 component.status(result)
             })

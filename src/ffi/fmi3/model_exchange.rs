@@ -4,12 +4,12 @@
 
 use fmi_sys::fmi3::{fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Status, fmi3Status_fmi3OK};
 
-use crate::fmi::component::{guard, outside_the_table};
-use crate::fmi::exports::log_step_event;
-use crate::fmi::model_exchange as fmi2;
-use crate::fmi::model_exchange::no_states;
-use crate::refusal::Refusal;
-use crate::state_machine::Call;
+use crate::ffi::fmi2::model_exchange as fmi2;
+use crate::ffi::fmi2::model_exchange::no_states;
+use crate::ffi::guard::{guard, outside_the_table};
+use crate::ffi::step::log_step_event;
+use crate::instance::modes::Call;
+use crate::instance::refusal::Refusal;
 
 /// # Safety
 /// The out-pointers are NULL or writable.

@@ -11,8 +11,8 @@ use fmi_sys::fmi2::{
 use super::logger::Logger;
 use super::names::{FmiVersion, name};
 use crate::instance::Instance;
-use crate::refusal::{CallResult, Refusal};
-use crate::state_machine::Call;
+use crate::instance::modes::Call;
+use crate::instance::refusal::{CallResult, Refusal};
 
 /// Marks live instances, so a stale or foreign pointer is refused instead of used. Its upper
 /// half is zero so that x86-64 compares all 64 bits with one instruction (an immediate is 32
@@ -278,6 +278,13 @@ fn finish(
         status
     }))
     .unwrap_or(fmi2Status_fmi2Fatal)
+}
+
+/// A NULL pointer where the call needs an argument.
+#[cold]
+#[inline(never)]
+pub fn null_argument(component: &mut Component, what: &'static str) -> fmi2Status {
+    component.refused(Refusal::NullArgument { what })
 }
 
 /// A slice from a C array: empty when `n` is 0, `None` for a NULL pointer or an impossible size.

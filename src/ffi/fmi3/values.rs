@@ -8,12 +8,12 @@ use fmi_sys::fmi3::{
     fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3ValueReference,
 };
 
-use crate::fmi::component::outside_the_table;
-use crate::fmi::values::{self, Arrays};
+use crate::ffi::guard::outside_the_table;
+use crate::ffi::values::{self, Arrays};
 use crate::instance::Instance;
-use crate::refusal::{CallResult, Refusal};
-use crate::state_machine::Call;
-use crate::variables::vr;
+use crate::instance::modes::Call;
+use crate::instance::refusal::{CallResult, Refusal};
+use crate::interface::variables::vr;
 
 /// The FMI 3.0 Float64 setter: the Reals, and time, which is not settable. Time is not in the
 /// core's table, so setting it is refused there as an unknown reference; only then is the

@@ -97,7 +97,7 @@ impl Bytes<'_> {
 fuzz_target!(|data: &[u8]| {
     let mut input = Bytes(data);
     let name = CString::new("fuzz").unwrap_or_default();
-    let guid = CString::new(stiction_valve::variables::guid()).unwrap_or_default();
+    let guid = CString::new(stiction_valve::interface::variables::guid()).unwrap_or_default();
     let callbacks = fmi2CallbackFunctions {
         // fmi-sys's variadic C logger; with no `log` backend installed it drops the messages.
         logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),

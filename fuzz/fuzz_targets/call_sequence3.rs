@@ -121,7 +121,7 @@ impl Bytes<'_> {
 fuzz_target!(|data: &[u8]| {
     let mut bytes = Bytes(data);
     let model_exchange = bytes.byte().unwrap_or(0) % 2 == 1;
-    let token = std::ffi::CString::new(stiction_valve::variables::guid()).expect("no NUL");
+    let token = std::ffi::CString::new(stiction_valve::interface::variables::guid()).expect("no NUL");
     // SAFETY: valid strings; no logger; the instance is freed at the end.
     let c = unsafe {
         if model_exchange {

@@ -5,7 +5,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use stiction_valve::saved_state::{frame, from_bytes, to_bytes};
+use stiction_valve::instance::saved_state::{frame, from_bytes, to_bytes};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&mode, rest)) = data.split_first() else {

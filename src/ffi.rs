@@ -4,11 +4,12 @@
 //! [`crate::instance::Instance`]. [`fmi2`] and [`fmi3`] are siblings: only the signatures, the
 //! names and the tables differ, and neither calls the other's exports.
 
+mod calls;
 mod fmi2;
 mod fmi3;
 mod fmu_states;
 mod guard;
+mod lifecycle;
 mod logger;
-mod names;
 mod step;
 mod values;

@@ -3,7 +3,7 @@
 //! refusals name the variable and the reason; the FMI layer adds the function's name and only
 //! translates pointers to and from it.
 
-use crate::instance::modes::{Call, Interface, MachineState};
+use crate::instance::modes::{Interface, Mode};
 use crate::instance::sampling::SampleCache;
 use crate::interface::variables::{
     self, Causality, DEFAULT_FD, DEFAULT_FS, DEFAULT_MODEL, DEFAULT_OP, DEFAULT_TS, VarType,
@@ -160,7 +160,7 @@ pub const MAX_VARYING_SAMPLES_PER_STEP: i64 = 100_000_000;
 /// Everything an FMU state holds; `Instance` is exactly this plus nothing, so a snapshot is a clone.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Instance {
-    pub(crate) state: MachineState,
+    pub(crate) state: Mode,
     pub(crate) fs: f64,
     pub(crate) fd: f64,
     pub(crate) model: i32,
@@ -198,7 +198,7 @@ impl Instance {
 
     pub fn for_interface(interface: Interface) -> Self {
         Self {
-            state: MachineState::Instantiated,
+            state: Mode::Instantiated,
             fs: DEFAULT_FS,
             fd: DEFAULT_FD,
             model: DEFAULT_MODEL,
@@ -218,8 +218,13 @@ impl Instance {
         self.interface
     }
 
-    pub fn state(&self) -> MachineState {
+    pub fn mode(&self) -> Mode {
         self.state
+    }
+
+    /// The sample period Ts in seconds (0: one sample per step).
+    pub fn ts(&self) -> f64 {
+        self.ts
     }
 
     pub fn time(&self) -> f64 {
@@ -230,40 +235,20 @@ impl Instance {
         self.running.as_ref()
     }
 
-    /// Fails with a message naming the state when the call is out of sequence or of the other
-    /// interface (the FMI layer puts the function's name in front).
-    #[inline]
-    pub fn require(&self, call: Call) -> CallResult<()> {
-        if let Some(interface) = call.interface()
-            && interface != self.interface
-        {
-            return Err(Refusal::OtherInterface {
-                call: interface,
-                instance: self.interface,
-            });
-        }
-        if call.allowed_in(self.state) {
-            Ok(())
-        } else {
-            Err(Refusal::OutOfSequence { state: self.state })
-        }
-    }
-
     /// Marks the instance as unusable after an internal failure.
     pub fn set_fatal(&mut self) {
-        self.state = MachineState::Fatal;
+        self.state = Mode::Fatal;
     }
 
     /// After a refused call: everything else is kept as it was, for diagnosis and for a
     /// restored FMU state or a reset to go on from.
     pub fn set_error(&mut self) {
-        if self.state != MachineState::Fatal {
-            self.state = MachineState::Error;
+        if self.state != Mode::Fatal {
+            self.state = Mode::Error;
         }
     }
 
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult<()> {
-        self.require(Call::SetupExperiment)?;
         self.set_experiment(start_time, stop_time)
     }
 
@@ -291,21 +276,18 @@ impl Instance {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> CallResult<()> {
-        self.require(Call::EnterInitializationMode)?;
         self.set_experiment(start_time, stop_time)?;
-        self.state = MachineState::InitializationMode;
+        self.state = Mode::InitializationMode;
         Ok(())
     }
 
     pub fn enter_initialization_mode(&mut self) -> CallResult<()> {
-        self.require(Call::EnterInitializationMode)?;
-        self.state = MachineState::InitializationMode;
+        self.state = Mode::InitializationMode;
         Ok(())
     }
 
     /// Checks every parameter and puts the valve at rest at the initial OP.
     pub fn exit_initialization_mode(&mut self) -> CallResult<()> {
-        self.require(Call::ExitInitializationMode)?;
         let friction = Friction::new(self.fs, self.fd).map_err(Refusal::Friction)?;
         let Some(kind) = ModelKind::from_code(self.model) else {
             return Err(Refusal::UnknownModel { code: self.model });
@@ -322,23 +304,19 @@ impl Instance {
         ));
         self.sampled_until = self.time;
         self.state = match self.interface {
-            Interface::CoSimulation => MachineState::StepComplete,
-            Interface::ModelExchange => MachineState::EventMode,
+            Interface::CoSimulation => Mode::StepComplete,
+            Interface::ModelExchange => Mode::EventMode,
         };
         Ok(())
     }
 
-    pub fn terminate(&mut self) -> CallResult<()> {
-        self.require(Call::Terminate)?;
-        self.state = MachineState::Terminated;
-        Ok(())
+    pub fn terminate(&mut self) {
+        self.state = Mode::Terminated;
     }
 
     /// Back to the state right after instantiation, with the default parameters.
-    pub fn reset(&mut self) -> CallResult<()> {
-        self.require(Call::Reset)?;
+    pub fn reset(&mut self) {
         *self = Self::for_interface(self.interface);
-        Ok(())
     }
 
     /// Finds a variable and checks that it may be set now.
@@ -350,10 +328,7 @@ impl Instance {
         match (var.causality, var.variability) {
             (Causality::Output, _) => Err(Refusal::OutputSet { var }),
             (Causality::Parameter, Variability::Fixed)
-                if !matches!(
-                    self.state,
-                    MachineState::Instantiated | MachineState::InitializationMode
-                ) =>
+                if !matches!(self.state, Mode::Instantiated | Mode::InitializationMode) =>
             {
                 Err(Refusal::FixedAfterInitialisation {
                     var,
@@ -396,7 +371,6 @@ impl Instance {
     /// Sets Reals; all or nothing: every entry is checked before any is stored.
     #[inline]
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> CallResult<()> {
-        self.require(Call::SetReal)?;
         Self::lengths_match(vrs.len(), values.len())?;
         // One value, the usual call, is checked and stored in one pass.
         if let (&[vr], &[value]) = (vrs, values) {
@@ -433,7 +407,6 @@ impl Instance {
         orders: &[i32],
         values: &[f64],
     ) -> CallResult<()> {
-        self.require(Call::SetRealInputDerivatives)?;
         Self::lengths_match(vrs.len(), values.len())?;
         Self::lengths_match(vrs.len(), orders.len())?;
         for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
@@ -454,7 +427,6 @@ impl Instance {
     }
 
     pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> CallResult<()> {
-        self.require(Call::SetInteger)?;
         Self::lengths_match(vrs.len(), values.len())?;
         for (&vr, &value) in vrs.iter().zip(values) {
             let var = self.settable(vr, VarType::Integer)?;
@@ -472,7 +444,6 @@ impl Instance {
     }
 
     pub fn set_booleans(&mut self, vrs: &[u32], values: &[bool]) -> CallResult<()> {
-        self.require(Call::SetBoolean)?;
         Self::lengths_match(vrs.len(), values.len())?;
         // No Boolean is settable: this names the variable or reports the unknown reference.
         match vrs.first() {
@@ -549,14 +520,12 @@ impl Instance {
 
     #[inline]
     pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> CallResult<()> {
-        self.require(Call::GetReal)?;
         Self::get(vrs, values, VarType::Real, |vr| self.real(vr))
     }
 
     /// [`Self::get_reals`] where time, the independent variable FMI 3.0 declares, is a Real too.
     #[inline]
     pub fn get_reals_and_time(&self, vrs: &[u32], values: &mut [f64]) -> CallResult<()> {
-        self.require(Call::GetReal)?;
         Self::get(vrs, values, VarType::Real, |vr| {
             if vr == vr::TIME {
                 Some(self.time)
@@ -567,12 +536,10 @@ impl Instance {
     }
 
     pub fn get_integers(&self, vrs: &[u32], values: &mut [i32]) -> CallResult<()> {
-        self.require(Call::GetInteger)?;
         Self::get(vrs, values, VarType::Integer, |vr| self.integer(vr))
     }
 
     pub fn get_booleans(&self, vrs: &[u32], values: &mut [bool]) -> CallResult<()> {
-        self.require(Call::GetBoolean)?;
         Self::get(vrs, values, VarType::Boolean, |vr| self.boolean(vr))
     }
 
@@ -619,7 +586,6 @@ impl Instance {
     /// The checks of a step before its samples are known (see [`Self::do_step`]).
     #[inline]
     fn check_step(&self, t: f64, h: f64) -> CallResult<()> {
-        self.require(Call::DoStep)?;
         self.check_step_arguments(t, h)
     }
 
@@ -843,10 +809,6 @@ mod tests {
         assert!(instance.do_step(0.0, 0.0, |_| {}).is_err());
         assert!(instance.do_step(0.0, f64::NAN, |_| {}).is_err());
         assert!(instance.do_step(1.0, 0.01, |_| {}).is_err(), "wrong time");
-        assert!(
-            instance.exit_initialization_mode().is_err(),
-            "out of sequence"
-        );
         assert_eq!(instance, before);
         instance.set_reals(&[vr::OP], &[f64::NAN]).unwrap();
         // NaN != NaN, so compare the printed state.
@@ -866,7 +828,7 @@ mod tests {
         instance.enter_initialization_mode().unwrap();
         let message = instance.exit_initialization_mode().unwrap_err().to_string();
         assert!(message.contains("exceeds fs"), "{message}");
-        assert_eq!(instance.state(), MachineState::InitializationMode);
+        assert_eq!(instance.mode(), Mode::InitializationMode);
         instance.set_reals(&[vr::FD], &[0.5]).unwrap();
         instance.exit_initialization_mode().unwrap();
     }

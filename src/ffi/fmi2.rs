@@ -1,5 +1,7 @@
-//! The FMI 2.0 C boundary: the common and Co-Simulation functions, and Model Exchange.
+//! The FMI 2.0 C boundary: the common functions, Co-Simulation and Model Exchange, with its
+//! own table of allowed calls.
 
+pub(crate) mod calls;
 mod co_simulation;
-pub(crate) mod common;
-pub(crate) mod model_exchange;
+mod common;
+mod model_exchange;

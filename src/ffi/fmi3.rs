@@ -1,6 +1,7 @@
-//! The FMI 3.0 C boundary, on the same safe core and the same generic layer (instance checks,
-//! call sequence, panic guard, messages) as FMI 2.0: only the signatures and names differ.
+//! The FMI 3.0 C boundary, on the same safe instance and the same generic layer (pointer
+//! checks, guard, messages) as FMI 2.0: its own signatures, names and table.
 
+pub(crate) mod calls;
 mod co_simulation;
 mod common;
 mod model_exchange;

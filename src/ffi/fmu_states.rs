@@ -1,13 +1,13 @@
 //! The FMU-state entry points, the same in FMI 2.0 and FMI 3.0 (the types are the same C
 //! pointers): save, restore, free, serialise. A state pointer is compared with the instance's
-//! live states before it is used.
+//! live states before it is used. Each version passes its own row of its table.
 
 use fmi_sys::fmi2::{fmi2Component, fmi2FMUstate, fmi2Status, fmi2Status_fmi2OK};
 
+use crate::ffi::calls::Function;
 use crate::ffi::guard::null_argument;
 use crate::ffi::guard::{Component, guard, slice, slice_mut};
 use crate::instance::Instance;
-use crate::instance::modes::Call;
 use crate::instance::saved_state;
 
 /// The master's `fmi2FMUstate` variable behind `state`, for the functions that take its address.
@@ -46,8 +46,12 @@ fn store_state(
 
 /// # Safety
 /// `state` points to the master's `fmi2FMUstate` variable (NULL or a state of this instance).
-pub unsafe fn get(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    guard(c, Call::GetFmuState, |component| {
+pub unsafe fn get(
+    c: fmi2Component,
+    function: &'static Function,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    guard(c, function, |component| {
         let slot = match state_slot(component, state) {
             Ok(slot) => slot,
             Err(refused) => return refused,
@@ -59,8 +63,12 @@ pub unsafe fn get(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
 
 /// # Safety
 /// `state` is NULL or a state of this FMU.
-pub unsafe fn set(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    guard(c, Call::SetFmuState, |component| {
+pub unsafe fn set(
+    c: fmi2Component,
+    function: &'static Function,
+    state: fmi2FMUstate,
+) -> fmi2Status {
+    guard(c, function, |component| {
         match component.state(state).map(|saved| saved.instance.clone()) {
             Some(saved) => {
                 let result = component.instance.restore(&saved);
@@ -73,8 +81,12 @@ pub unsafe fn set(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
 
 /// # Safety
 /// `state` points to the master's `fmi2FMUstate` variable (NULL or a state of this instance).
-pub unsafe fn free(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    guard(c, Call::FreeFmuState, |component| {
+pub unsafe fn free(
+    c: fmi2Component,
+    function: &'static Function,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    guard(c, function, |component| {
         let slot = match state_slot(component, state) {
             Ok(slot) => slot,
             Err(refused) => return refused,
@@ -94,10 +106,11 @@ pub unsafe fn free(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
 /// `state` is a state of this FMU; `size` is writable.
 pub unsafe fn serialized_size(
     c: fmi2Component,
+    function: &'static Function,
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    guard(c, Call::SerializedFmuStateSize, |component| {
+    guard(c, function, |component| {
         let length = component
             .state(state)
             .map(|saved| saved_state::to_bytes(&saved.instance).len());
@@ -115,11 +128,12 @@ pub unsafe fn serialized_size(
 /// `state` is a state of this FMU; `bytes` has room for `size` bytes.
 pub unsafe fn serialize(
     c: fmi2Component,
+    function: &'static Function,
     state: fmi2FMUstate,
     bytes: *mut u8,
     size: usize,
 ) -> fmi2Status {
-    guard(c, Call::SerializeFmuState, |component| {
+    guard(c, function, |component| {
         let Some(serialized) = component
             .state(state)
             .map(|saved| saved_state::to_bytes(&saved.instance))
@@ -145,11 +159,12 @@ pub unsafe fn serialize(
 /// `bytes` holds `size` readable bytes; `state` points to the master's `fmi2FMUstate` variable.
 pub unsafe fn deserialize(
     c: fmi2Component,
+    function: &'static Function,
     bytes: *const u8,
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, Call::DeSerializeFmuState, |component| {
+    guard(c, function, |component| {
         let slot = match state_slot(component, state) {
             Ok(slot) => slot,
             Err(refused) => return refused,

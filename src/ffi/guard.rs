@@ -8,10 +8,9 @@ use fmi_sys::fmi2::{
     fmi2Status_fmi2OK,
 };
 
+use super::calls::Function;
 use super::logger::Logger;
-use super::names::{FmiVersion, name};
 use crate::instance::Instance;
-use crate::instance::modes::Call;
 use crate::instance::refusal::{CallResult, Refusal};
 
 /// Marks live instances, so a stale or foreign pointer is refused instead of used. Its upper
@@ -25,10 +24,8 @@ pub struct Component {
     magic: u64,
     pub instance: Instance,
     pub logger: Logger,
-    /// The call being served: its name, in the instance's FMI version, goes in front of every
-    /// message.
-    call: Call,
-    pub version: FmiVersion,
+    /// The function being served: its name goes in front of every message.
+    function: &'static Function,
     /// The FMU states this instance made and has not freed. A state pointer is looked up here
     /// before it is touched, so a stale, foreign or misplaced pointer (fmusim 0.0.39 passes the
     /// state itself to fmi2FreeFMUstate, not its address) is refused without being read.
@@ -40,13 +37,18 @@ pub struct SavedState {
 }
 
 impl Component {
-    pub fn into_raw(instance: Instance, logger: Logger, version: FmiVersion) -> fmi2Component {
+    /// `instantiate` is the version's instantiate row: it names the instance's version until
+    /// the first call.
+    pub fn into_raw(
+        instance: Instance,
+        logger: Logger,
+        instantiate: &'static Function,
+    ) -> fmi2Component {
         Box::into_raw(Box::new(Component {
             magic: COMPONENT_MAGIC,
             instance,
             logger,
-            call: Call::Instantiate,
-            version,
+            function: instantiate,
             states: Vec::new(),
         })) as fmi2Component
     }
@@ -116,7 +118,7 @@ impl Component {
     pub fn fail(&mut self, message: &str) -> fmi2Status {
         self.instance.set_error();
         self.logger
-            .error(&format!("{}: {message}", name(self.version, self.call)));
+            .error(&format!("{}: {message}", self.function.name));
         fmi2Status_fmi2Error
     }
 }
@@ -178,30 +180,26 @@ impl Drop for Component {
     }
 }
 
-/// Every entry point's one path: NULL or foreign pointers are refused, the call sequence is
-/// checked first (so no body runs out of sequence), the body runs under the panic guard, and
+/// Every entry point's one path: NULL or foreign pointers are refused, the call is checked
+/// against its row of the version's table first (so no body runs out of sequence and the
+/// instance's methods never check it again), the body runs under the panic guard, and
 /// anything but a plain success (a refusal, a panic, messages to deliver) ends in [`finish`],
 /// out of line, which writes the message under the function's name. A panic becomes
 /// fmi2Fatal and leaves the instance in the Fatal state, where only fmi2FreeInstance is
 /// allowed.
 pub fn guarded(
     c: fmi2Component,
-    call: Call,
+    function: &'static Function,
     body: impl FnOnce(&mut Component) -> CallResult<fmi2Status>,
 ) -> fmi2Status {
     // SAFETY: an fmi2Component from the master is NULL or one this FMU returned.
     let Some(component) = (unsafe { Component::from_raw(c) }) else {
         return fmi2Status_fmi2Error;
     };
-    component.call = call;
-    let outcome = match component.instance.require(call) {
-        Ok(()) => catch_unwind(AssertUnwindSafe(|| {
-            #[cfg(feature = "panic-probe")]
-            if call == Call::GetStatus {
-                panic!("panic probe: a test build's deliberate panic");
-            }
-            body(&mut *component)
-        })),
+    component.function = function;
+    let (interface, mode) = (component.instance.interface(), component.instance.mode());
+    let outcome = match function.check(interface, mode) {
+        Ok(()) => catch_unwind(AssertUnwindSafe(|| body(&mut *component))),
         Err(refusal) => Ok(Err(refusal)),
     };
     match outcome {
@@ -213,10 +211,10 @@ pub fn guarded(
 /// [`guarded`] for a body that answers with a status itself (and logs its own refusals).
 pub fn guard(
     c: fmi2Component,
-    call: Call,
+    function: &'static Function,
     body: impl FnOnce(&mut Component) -> fmi2Status,
 ) -> fmi2Status {
-    guarded(c, call, |component| Ok(body(component)))
+    guarded(c, function, |component| Ok(body(component)))
 }
 
 /// An FMI 3.0 function that has no place in the core's call table (the types the valve has no
@@ -266,7 +264,7 @@ fn finish(
                 component.instance.set_fatal();
                 component.logger.fatal(&format!(
                     "{}: internal error (a bug in StictionValve); the instance can only be freed",
-                    name(component.version, component.call)
+                    component.function.name
                 ));
                 fmi2Status_fmi2Fatal
             }

@@ -3,9 +3,9 @@
 
 use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2OK};
 
+use crate::ffi::calls::Function;
 use crate::ffi::guard::{guarded, slice, slice_mut};
 use crate::instance::Instance;
-use crate::instance::modes::Call;
 use crate::instance::refusal::{CallResult, Refusal};
 
 /// The C arguments of a get or set: `nvr` references at `vr`, `values` at `value` (FMI 3.0
@@ -34,11 +34,11 @@ impl<V> Arrays<V> {
 /// A get: `read` fills the values of the references.
 pub fn get<T>(
     c: fmi2Component,
-    call: Call,
+    function: &'static Function,
     arrays: Arrays<*mut T>,
     read: impl FnOnce(&Instance, &[u32], &mut [T]) -> CallResult<()>,
 ) -> fmi2Status {
-    guarded(c, call, |component| {
+    guarded(c, function, |component| {
         arrays.counts_agree()?;
         // SAFETY: the master passes arrays of nvr elements (or NULL, refused here).
         let (Some(vrs), Some(out)) = (unsafe { slice(arrays.vr, arrays.nvr) }, unsafe {
@@ -54,11 +54,11 @@ pub fn get<T>(
 /// A set: `write` takes the values of the references (all or nothing).
 pub fn set<T>(
     c: fmi2Component,
-    call: Call,
+    function: &'static Function,
     arrays: Arrays<*const T>,
     write: impl FnOnce(&mut Instance, &[u32], &[T]) -> CallResult<()>,
 ) -> fmi2Status {
-    guarded(c, call, |component| {
+    guarded(c, function, |component| {
         arrays.counts_agree()?;
         // SAFETY: the master passes arrays of nvr elements (or NULL, refused here).
         let (Some(vrs), Some(input)) = (unsafe { slice(arrays.vr, arrays.nvr) }, unsafe {

@@ -2,7 +2,7 @@
 //! takes the samples at the time events n·Ts.
 
 use super::{CallResult, Instance, Instants, Refusal, StepEvent, time_tolerance};
-use crate::instance::modes::{Call, MachineState};
+use crate::instance::modes::Mode;
 
 /// What an event iteration reports: the valve has no continuous states and never asks to
 /// iterate or stop, so only the next time event is news.
@@ -14,7 +14,6 @@ pub struct EventInfo {
 impl Instance {
     /// The master's time; never back before the last event.
     pub fn set_time(&mut self, time: f64) -> CallResult<()> {
-        self.require(Call::SetTime)?;
         if !time.is_finite() || time < self.sampled_until - time_tolerance(self.sampled_until) {
             return Err(Refusal::TimeBeforeLastEvent {
                 time,
@@ -25,27 +24,17 @@ impl Instance {
         Ok(())
     }
 
-    pub fn enter_event_mode(&mut self) -> CallResult<()> {
-        self.require(Call::EnterEventMode)?;
-        self.state = MachineState::EventMode;
-        Ok(())
+    pub fn enter_event_mode(&mut self) {
+        self.state = Mode::EventMode;
     }
 
-    pub fn enter_continuous_time_mode(&mut self) -> CallResult<()> {
-        self.require(Call::EnterContinuousTimeMode)?;
-        self.state = MachineState::ContinuousTimeMode;
-        Ok(())
-    }
-
-    /// Model Exchange: an integrator step is done; nothing happens between events.
-    pub fn completed_integrator_step(&mut self) -> CallResult<()> {
-        self.require(Call::CompletedIntegratorStep)
+    pub fn enter_continuous_time_mode(&mut self) {
+        self.state = Mode::ContinuousTimeMode;
     }
 
     /// The ME functions on continuous states and event indicators, of which the valve has
-    /// none: allowed in their states, and only with zero elements.
-    pub fn no_continuous_states(&self, call: Call, n: usize) -> CallResult<()> {
-        self.require(call)?;
+    /// none: only zero elements.
+    pub fn no_continuous_states(&self, n: usize) -> CallResult<()> {
         if n != 0 {
             return Err(Refusal::ContinuousStates { n });
         }
@@ -59,7 +48,6 @@ impl Instance {
         &mut self,
         mut on_event: impl FnMut(StepEvent),
     ) -> CallResult<EventInfo> {
-        self.require(Call::NewDiscreteStates)?;
         let (from, to, ts, op) = (self.sampled_until, self.time, self.ts, self.op);
         let Some(samples) = self.samples.samples(from, to, ts) else {
             return Err(Refusal::TimeTooFarForInstants { t: to, ts });

@@ -6,7 +6,7 @@
 use std::fmt;
 
 use crate::instance::MAX_VARYING_SAMPLES_PER_STEP;
-use crate::instance::modes::{Interface, MachineState};
+use crate::instance::modes::{Interface, Mode};
 use crate::interface::variables::{VarType, Variable, vr};
 use crate::model::{FrictionError, ModelKind};
 
@@ -17,8 +17,9 @@ pub enum Refusal {
         call: Interface,
         instance: Interface,
     },
+    /// Named in the words of the called function's FMI version.
     OutOfSequence {
-        state: MachineState,
+        state: &'static str,
     },
     StartTime {
         start: f64,
@@ -46,7 +47,7 @@ pub enum Refusal {
     },
     FixedAfterInitialisation {
         var: &'static Variable,
-        state: MachineState,
+        state: Mode,
     },
     OutOfRange {
         var: &'static Variable,

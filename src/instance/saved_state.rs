@@ -9,7 +9,7 @@
 //! The interface digest rejects states of another FMU or another interface version; the check
 //! (FNV-1a over all bytes before it) rejects corrupt ones. Every field is validated on reading.
 
-use crate::instance::modes::{Interface, MachineState};
+use crate::instance::modes::{Interface, Mode};
 use crate::instance::{InitialisedValve, Instance, StopTime};
 use crate::interface::variables::{self, fnv1a_128};
 use crate::model::{Friction, ModelKind, Valve};
@@ -138,7 +138,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
         return Err("the check sum does not match: the bytes are corrupt".into());
     }
     let state_code = reader.u8()?;
-    let state = MachineState::from_code(state_code)
+    let state = Mode::from_code(state_code)
         .ok_or_else(|| format!("machine state code {state_code} is unknown"))?;
     let model = i32::from_le_bytes(reader.take()?);
     let (fs, fd, op) = (reader.f64()?, reader.f64()?, reader.f64()?);
@@ -186,7 +186,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
     if ModelKind::from_code(model).is_none() {
         return Err(format!("the saved model parameter {model} is not a model"));
     }
-    use MachineState::*;
+    use Mode::*;
     if state == Fatal
         || (running.is_some()
             != matches!(

@@ -7,10 +7,10 @@ use fmi_sys::fmi2::{
     fmi2StatusKind_fmi2Terminated, fmi2String, fmi2ValueReference,
 };
 
+use super::calls;
 use super::common::unsupported;
 use crate::ffi::guard::{Component, guard, guarded, null_argument, slice};
 use crate::ffi::step::step;
-use crate::instance::modes::Call;
 
 /// # Safety
 /// `c` is NULL or an instance of this FMU.
@@ -22,7 +22,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     order: *const fmi2Integer,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    guard(c, Call::SetRealInputDerivatives, |component| {
+    guard(c, &calls::SET_REAL_INPUT_DERIVATIVES, |component| {
         // SAFETY: the master passes arrays of nvr elements.
         let (Some(vrs), Some(orders), Some(values)) = (
             unsafe { slice(vr, nvr) },
@@ -48,7 +48,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    guard(c, Call::GetRealOutputDerivatives, |component| {
+    guard(c, &calls::GET_REAL_OUTPUT_DERIVATIVES, |component| {
         unsupported(component, "maxOutputDerivativeOrder is 0")
     })
 }
@@ -63,7 +63,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    guarded(c, Call::DoStep, |component| {
+    guarded(c, &calls::DO_STEP, |component| {
         step(component, t, h)?;
         Ok(fmi2Status_fmi2OK)
     })
@@ -73,7 +73,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    guard(c, Call::CancelStep, |component| {
+    guard(c, &calls::CANCEL_STEP, |component| {
         component.fail("there is no step to cancel; fmi2DoStep never returns fmi2Pending")
     })
 }
@@ -106,7 +106,11 @@ pub unsafe extern "C" fn fmi2GetStatus(
     _kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
+    guard(c, &calls::GET_STATUS, |component| {
+        // Test builds only: the tests check that the guard catches a panic on every platform.
+        if cfg!(feature = "panic-probe") {
+            panic!("panic probe: a test build's deliberate panic");
+        }
         status_query(component, value, |_| None)
     })
 }
@@ -119,7 +123,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     kind: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
+    guard(c, &calls::GET_REAL_STATUS, |component| {
         status_query(component, value, |component| {
             (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then(|| component.instance.time())
         })
@@ -134,7 +138,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     _kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
+    guard(c, &calls::GET_INTEGER_STATUS, |component| {
         status_query(component, value, |_| None)
     })
 }
@@ -147,7 +151,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
+    guard(c, &calls::GET_BOOLEAN_STATUS, |component| {
         // The FMU never asks the master to stop.
         status_query(component, value, |_| {
             (kind == fmi2StatusKind_fmi2Terminated).then_some(0)
@@ -163,7 +167,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     _kind: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    guard(c, Call::GetStatus, |component| {
+    guard(c, &calls::GET_STRING_STATUS, |component| {
         status_query(component, value, |_| None)
     })
 }

@@ -9,13 +9,14 @@ use fmi_sys::fmi2::{
     fmi2Type_fmi2ModelExchange, fmi2ValueReference,
 };
 
+use super::calls;
 use crate::ffi::fmu_states as states;
 use crate::ffi::guard::{Component, guard, null_argument, slice};
+use crate::ffi::lifecycle;
 use crate::ffi::logger::{Callback, Logger, c_string};
-use crate::ffi::names::{FmiVersion, fmi2_name};
 use crate::ffi::values::{self, Arrays};
 use crate::instance::Instance;
-use crate::instance::modes::{Call, Interface};
+use crate::instance::modes::Interface;
 use crate::instance::refusal::CallResult;
 use crate::interface::variables::{self, FMI_VERSION};
 
@@ -70,7 +71,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             logging_on != 0,
         );
         let refuse = |message: String| {
-            logger.error(&format!("{}: {message}", fmi2_name(Call::Instantiate)));
+            logger.error(&format!("{}: {message}", calls::INSTANTIATE.name));
             if let Some(outbox) = logger.outbox() {
                 outbox.deliver();
             }
@@ -93,9 +94,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         };
         let expected = variables::guid();
         match guid {
-            Some(g) if g == expected => {
-                Component::into_raw(Instance::for_interface(interface), logger, FmiVersion::Fmi2)
-            }
+            Some(g) if g == expected => Component::into_raw(
+                Instance::for_interface(interface),
+                logger,
+                &calls::INSTANTIATE,
+            ),
             Some(g) => refuse(format!(
                 "GUID {g} does not match this FMU's {expected}: the modelDescription.xml is not this binary's"
             )),
@@ -125,7 +128,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    guard(c, Call::SetDebugLogging, |component| {
+    guard(c, &calls::SET_DEBUG_LOGGING, |component| {
         // SAFETY: an array of n_categories strings, or NULL.
         let Some(raw) = (unsafe { slice(categories, n_categories) }) else {
             return null_argument(component, "categories");
@@ -153,7 +156,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stop_time_defined: fmi2Boolean,
     stop_time: fmi2Real,
 ) -> fmi2Status {
-    guard(c, Call::SetupExperiment, |component| {
+    guard(c, &calls::SETUP_EXPERIMENT, |component| {
         let stop = (stop_time_defined != 0).then_some(stop_time);
         let result = component.instance.setup_experiment(start_time, stop);
         component.status(result)
@@ -164,7 +167,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    guard(c, Call::EnterInitializationMode, |component| {
+    guard(c, &calls::ENTER_INITIALIZATION_MODE, |component| {
         let result = component.instance.enter_initialization_mode();
         component.status(result)
     })
@@ -174,43 +177,21 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    guard(c, Call::ExitInitializationMode, |component| {
-        let result = component.instance.exit_initialization_mode();
-        if result.is_ok()
-            && component.logger.events_enabled()
-            && let Some(running) = component.instance.running()
-        {
-            component.logger.event(&format!(
-                "initialised: model {}, fs = {}, fd = {}, Ts = {} s, valve at rest at MV = {}",
-                running.valve().kind().name(),
-                running.friction.fs(),
-                running.friction.fd(),
-                component.instance.ts,
-                running.output().mv
-            ));
-        }
-        component.status(result)
-    })
+    lifecycle::exit_initialization_mode(c, &calls::EXIT_INITIALIZATION_MODE)
 }
 
 /// # Safety
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    guard(c, Call::Terminate, |component| {
-        let result = component.instance.terminate();
-        component.status(result)
-    })
+    lifecycle::terminate(c, &calls::TERMINATE)
 }
 
 /// # Safety
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    guard(c, Call::Reset, |component| {
-        let result = component.instance.reset();
-        component.status(result)
-    })
+    lifecycle::reset(c, &calls::RESET)
 }
 
 /// The FMI 2.0 get (`*mut`) or set (`*const`) entry point of one type: the arrays as the C
@@ -242,42 +223,42 @@ values_entry!(
     fmi2GetReal,
     get,
     *mut fmi2Real,
-    Call::GetReal,
+    &calls::GET_REAL,
     Instance::get_reals
 );
 values_entry!(
     fmi2SetReal,
     set,
     *const fmi2Real,
-    Call::SetReal,
+    &calls::SET_REAL,
     Instance::set_reals
 );
 values_entry!(
     fmi2GetInteger,
     get,
     *mut fmi2Integer,
-    Call::GetInteger,
+    &calls::GET_INTEGER,
     Instance::get_integers
 );
 values_entry!(
     fmi2SetInteger,
     set,
     *const fmi2Integer,
-    Call::SetInteger,
+    &calls::SET_INTEGER,
     Instance::set_integers
 );
 values_entry!(
     fmi2GetBoolean,
     get,
     *mut fmi2Boolean,
-    Call::GetBoolean,
+    &calls::GET_BOOLEAN,
     get_c_booleans
 );
 values_entry!(
     fmi2SetBoolean,
     set,
     *const fmi2Boolean,
-    Call::SetBoolean,
+    &calls::SET_BOOLEAN,
     set_c_booleans
 );
 
@@ -321,7 +302,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    guard(c, Call::GetString, |component| {
+    guard(c, &calls::GET_STRING, |component| {
         no_strings(component, vr, nvr)
     })
 }
@@ -335,7 +316,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     _value: *const fmi2String,
 ) -> fmi2Status {
-    guard(c, Call::SetString, |component| {
+    guard(c, &calls::SET_STRING, |component| {
         no_strings(component, vr, nvr)
     })
 }
@@ -345,7 +326,7 @@ pub unsafe extern "C" fn fmi2SetString(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: as promised by the master.
-    unsafe { states::get(c, state) }
+    unsafe { states::get(c, &calls::GET_FMU_STATE, state) }
 }
 
 /// # Safety
@@ -353,7 +334,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: as promised by the master.
-    unsafe { states::set(c, state) }
+    unsafe { states::set(c, &calls::SET_FMU_STATE, state) }
 }
 
 /// # Safety
@@ -364,7 +345,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: as promised by the master.
-    unsafe { states::free(c, state) }
+    unsafe { states::free(c, &calls::FREE_FMU_STATE, state) }
 }
 
 /// # Safety
@@ -376,7 +357,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> fmi2Status {
     // SAFETY: as promised by the master.
-    unsafe { states::serialized_size(c, state, size) }
+    unsafe { states::serialized_size(c, &calls::SERIALIZED_FMU_STATE_SIZE, state, size) }
 }
 
 /// # Safety
@@ -389,7 +370,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     // SAFETY: as promised by the master.
-    unsafe { states::serialize(c, state, bytes.cast(), size) }
+    unsafe { states::serialize(c, &calls::SERIALIZE_FMU_STATE, state, bytes.cast(), size) }
 }
 
 /// # Safety
@@ -402,7 +383,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: as promised by the master.
-    unsafe { states::deserialize(c, bytes.cast(), size, state) }
+    unsafe { states::deserialize(c, &calls::DESERIALIZE_FMU_STATE, bytes.cast(), size, state) }
 }
 
 pub(super) fn unsupported(component: &mut Component, why: &str) -> fmi2Status {
@@ -421,7 +402,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const fmi2Real,
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    guard(c, Call::GetDirectionalDerivative, |component| {
+    guard(c, &calls::GET_DIRECTIONAL_DERIVATIVE, |component| {
         unsupported(
             component,
             "providesDirectionalDerivative is false (MV has no feedthrough)",

@@ -5,18 +5,16 @@ use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Component, fmi2EventInfo, fmi2Real, fmi2Status, fmi2Status_fmi2OK,
 };
 
+use super::calls;
 use crate::ffi::guard::guard;
+use crate::ffi::lifecycle::{self, no_states};
 use crate::ffi::step::log_step_event;
-use crate::instance::modes::Call;
 
 /// # Safety
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    guard(c, Call::EnterEventMode, |component| {
-        let result = component.instance.enter_event_mode();
-        component.status(result)
-    })
+    lifecycle::enter_event_mode(c, &calls::ENTER_EVENT_MODE)
 }
 
 /// # Safety
@@ -26,8 +24,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
     c: fmi2Component,
     event_info: *mut fmi2EventInfo,
 ) -> fmi2Status {
-    let call = Call::NewDiscreteStates;
-    guard(c, call, |component| {
+    guard(c, &calls::NEW_DISCRETE_STATES, |component| {
         // SAFETY: the master passes NULL or a writable fmi2EventInfo.
         let Some(info) = (unsafe { event_info.as_mut() }) else {
             return component.fail("fmi2eventInfo is a NULL pointer");
@@ -60,10 +57,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    guard(c, Call::EnterContinuousTimeMode, |component| {
-        let result = component.instance.enter_continuous_time_mode();
-        component.status(result)
-    })
+    lifecycle::enter_continuous_time_mode(c, &calls::ENTER_CONTINUOUS_TIME_MODE)
 }
 
 /// # Safety
@@ -75,11 +69,7 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     enter_event_mode: *mut fmi2Boolean,
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    let call = Call::CompletedIntegratorStep;
-    guard(c, call, |component| {
-        if let Err(e) = component.instance.completed_integrator_step() {
-            return component.status(Err(e));
-        }
+    guard(c, &calls::COMPLETED_INTEGRATOR_STEP, |component| {
         // SAFETY: NULL or writable, as the master passes them.
         let (Some(enter), Some(terminate)) = (unsafe { enter_event_mode.as_mut() }, unsafe {
             terminate_simulation.as_mut()
@@ -100,52 +90,29 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 /// `c` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    guard(c, Call::SetTime, |component| {
-        let result = component.instance.set_time(time);
-        component.status(result)
-    })
+    lifecycle::set_time(c, &calls::SET_TIME, time)
 }
 
-/// Generates the ME entry points on continuous states and event indicators: the valve has
-/// none, so each accepts only zero elements (and never reads or writes the array).
-macro_rules! no_states {
-    ($name:ident, $call:expr, $pointer:ty) => {
-        /// # Safety
-        /// `c` is NULL or an instance of this FMU; the array is not touched.
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $name(
-            c: ::fmi_sys::fmi2::fmi2Component,
-            _values: $pointer,
-            n: usize,
-        ) -> ::fmi_sys::fmi2::fmi2Status {
-            $crate::ffi::guard::guard(c, $call, |component| {
-                let result = component.instance.no_continuous_states($call, n);
-                component.status(result)
-            })
-        }
-    };
-}
-/// FMI 3.0's functions on continuous states and event indicators are the same.
-pub(crate) use no_states;
+// The functions on continuous states and event indicators.
 
 no_states!(
     fmi2SetContinuousStates,
-    Call::SetContinuousStates,
+    calls::SET_CONTINUOUS_STATES,
     *const fmi2Real
 );
-no_states!(fmi2GetDerivatives, Call::GetDerivatives, *mut fmi2Real);
+no_states!(fmi2GetDerivatives, calls::GET_DERIVATIVES, *mut fmi2Real);
 no_states!(
     fmi2GetEventIndicators,
-    Call::GetEventIndicators,
+    calls::GET_EVENT_INDICATORS,
     *mut fmi2Real
 );
 no_states!(
     fmi2GetContinuousStates,
-    Call::GetContinuousStates,
+    calls::GET_CONTINUOUS_STATES,
     *mut fmi2Real
 );
 no_states!(
     fmi2GetNominalsOfContinuousStates,
-    Call::GetNominalsOfContinuousStates,
+    calls::GET_NOMINALS_OF_CONTINUOUS_STATES,
     *mut fmi2Real
 );

@@ -8,9 +8,9 @@ use fmi_sys::fmi3::{
     fmi3ValueReference,
 };
 
+use super::calls;
 use crate::ffi::guard::{guarded, unsupported_call};
 use crate::ffi::step::step;
-use crate::instance::modes::Call;
 use crate::instance::refusal::Refusal;
 
 /// # Safety
@@ -27,7 +27,7 @@ pub unsafe extern "C" fn fmi3DoStep(
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    guarded(instance, Call::DoStep, |component| {
+    guarded(instance, &calls::DO_STEP, |component| {
         // SAFETY: NULL or writable, as the master passes them; checked before the step, so
         // that a refusal changes nothing.
         let (Some(event), Some(terminate), Some(early), Some(last)) = (unsafe {

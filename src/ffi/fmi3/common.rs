@@ -10,12 +10,13 @@ use fmi_sys::fmi3::{
     fmi3String, fmi3ValueReference,
 };
 
+use super::calls;
 use crate::ffi::fmu_states as states;
 use crate::ffi::guard::{Component, guard, slice};
+use crate::ffi::lifecycle;
 use crate::ffi::logger::{Callback, Logger};
-use crate::ffi::names::{FmiVersion, fmi3_name};
 use crate::instance::Instance;
-use crate::instance::modes::{Call, Interface};
+use crate::instance::modes::Interface;
 use crate::instance::refusal::Refusal;
 use crate::interface::variables;
 
@@ -62,7 +63,7 @@ unsafe fn instantiate(
             logging_on,
         );
         let refuse = |message: String| {
-            logger.error(&format!("{}: {message}", fmi3_name(Call::Instantiate)));
+            logger.error(&format!("{}: {message}", calls::INSTANTIATE.name));
             if let Some(outbox) = logger.outbox() {
                 outbox.deliver();
             }
@@ -76,9 +77,11 @@ unsafe fn instantiate(
         }
         let expected = variables::guid();
         match token {
-            Some(t) if t == expected => {
-                Component::into_raw(Instance::for_interface(interface), logger, FmiVersion::Fmi3)
-            }
+            Some(t) if t == expected => Component::into_raw(
+                Instance::for_interface(interface),
+                logger,
+                &calls::INSTANTIATE,
+            ),
             Some(t) => refuse(format!(
                 "instantiationToken {t} does not match this FMU's {expected}: the \
                  modelDescription.xml is not this binary's"
@@ -213,7 +216,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     n_categories: usize,
     categories: *const fmi3String,
 ) -> fmi3Status {
-    guard(instance, Call::SetDebugLogging, |component| {
+    guard(instance, &calls::SET_DEBUG_LOGGING, |component| {
         // SAFETY: an array of n_categories strings, or NULL.
         let Some(raw) = (unsafe { slice(categories, n_categories) }) else {
             return component.refused(Refusal::NullArgument { what: "categories" });
@@ -243,7 +246,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     stop_time_defined: fmi3Boolean,
     stop_time: fmi3Float64,
 ) -> fmi3Status {
-    guard(instance, Call::EnterInitializationMode, |component| {
+    guard(instance, &calls::ENTER_INITIALIZATION_MODE, |component| {
         let stop = stop_time_defined.then_some(stop_time);
         let result = component
             .instance
@@ -256,32 +259,28 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 /// `instance` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: the FMI 2.0 function does the same on the same instance type.
-    unsafe { crate::ffi::fmi2::common::fmi2ExitInitializationMode(instance) }
+    lifecycle::exit_initialization_mode(instance, &calls::EXIT_INITIALIZATION_MODE)
 }
 
 /// # Safety
 /// `instance` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: as above.
-    unsafe { crate::ffi::fmi2::model_exchange::fmi2EnterEventMode(instance) }
+    lifecycle::enter_event_mode(instance, &calls::ENTER_EVENT_MODE)
 }
 
 /// # Safety
 /// `instance` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: as above.
-    unsafe { crate::ffi::fmi2::common::fmi2Terminate(instance) }
+    lifecycle::terminate(instance, &calls::TERMINATE)
 }
 
 /// # Safety
 /// `instance` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: as above.
-    unsafe { crate::ffi::fmi2::common::fmi2Reset(instance) }
+    lifecycle::reset(instance, &calls::RESET)
 }
 
 /// # Safety
@@ -292,7 +291,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: as promised by the master.
-    unsafe { states::get(instance, state) }
+    unsafe { states::get(instance, &calls::GET_FMU_STATE, state) }
 }
 
 /// # Safety
@@ -303,7 +302,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     state: fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: as promised by the master.
-    unsafe { states::set(instance, state) }
+    unsafe { states::set(instance, &calls::SET_FMU_STATE, state) }
 }
 
 /// # Safety
@@ -314,7 +313,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: as promised by the master.
-    unsafe { states::free(instance, state) }
+    unsafe { states::free(instance, &calls::FREE_FMU_STATE, state) }
 }
 
 /// # Safety
@@ -326,7 +325,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> fmi3Status {
     // SAFETY: as promised by the master.
-    unsafe { states::serialized_size(instance, state, size) }
+    unsafe { states::serialized_size(instance, &calls::SERIALIZED_FMU_STATE_SIZE, state, size) }
 }
 
 /// # Safety
@@ -339,7 +338,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> fmi3Status {
     // SAFETY: as promised by the master.
-    unsafe { states::serialize(instance, state, bytes, size) }
+    unsafe { states::serialize(instance, &calls::SERIALIZE_FMU_STATE, state, bytes, size) }
 }
 
 /// # Safety
@@ -352,5 +351,5 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: as promised by the master.
-    unsafe { states::deserialize(instance, bytes, size, state) }
+    unsafe { states::deserialize(instance, &calls::DESERIALIZE_FMU_STATE, bytes, size, state) }
 }

@@ -4,11 +4,10 @@
 
 use fmi_sys::fmi3::{fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Status, fmi3Status_fmi3OK};
 
-use crate::ffi::fmi2::model_exchange as fmi2;
-use crate::ffi::fmi2::model_exchange::no_states;
+use super::calls;
 use crate::ffi::guard::{guard, outside_the_table};
+use crate::ffi::lifecycle::{self, no_states};
 use crate::ffi::step::log_step_event;
-use crate::instance::modes::Call;
 use crate::instance::refusal::Refusal;
 
 /// # Safety
@@ -23,7 +22,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     next_event_time_defined: *mut fmi3Boolean,
     next_event_time: *mut fmi3Float64,
 ) -> fmi3Status {
-    guard(instance, Call::NewDiscreteStates, |component| {
+    guard(instance, &calls::UPDATE_DISCRETE_STATES, |component| {
         // SAFETY: NULL or writable, as the master passes them.
         let outputs = unsafe {
             (
@@ -68,8 +67,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 /// `instance` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: the FMI 2.0 function does the same on the same instance type.
-    unsafe { fmi2::fmi2EnterContinuousTimeMode(instance) }
+    lifecycle::enter_continuous_time_mode(instance, &calls::ENTER_CONTINUOUS_TIME_MODE)
 }
 
 /// # Safety
@@ -81,10 +79,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     enter_event_mode: *mut fmi3Boolean,
     terminate_simulation: *mut fmi3Boolean,
 ) -> fmi3Status {
-    guard(instance, Call::CompletedIntegratorStep, |component| {
-        if let Err(refusal) = component.instance.completed_integrator_step() {
-            return component.refused(refusal);
-        }
+    guard(instance, &calls::COMPLETED_INTEGRATOR_STEP, |component| {
         // SAFETY: NULL or writable, as the master passes them.
         let (Some(enter), Some(terminate)) = (unsafe { enter_event_mode.as_mut() }, unsafe {
             terminate_simulation.as_mut()
@@ -104,35 +99,34 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 /// `instance` is NULL or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-    // SAFETY: as above.
-    unsafe { fmi2::fmi2SetTime(instance, time) }
+    lifecycle::set_time(instance, &calls::SET_TIME, time)
 }
 
 // The functions on continuous states and event indicators: the valve has none, so each
 // accepts only zero elements (and never reads or writes the array).
 no_states!(
     fmi3SetContinuousStates,
-    Call::SetContinuousStates,
+    calls::SET_CONTINUOUS_STATES,
     *const fmi3Float64
 );
 no_states!(
     fmi3GetContinuousStateDerivatives,
-    Call::GetDerivatives,
+    calls::GET_CONTINUOUS_STATE_DERIVATIVES,
     *mut fmi3Float64
 );
 no_states!(
     fmi3GetEventIndicators,
-    Call::GetEventIndicators,
+    calls::GET_EVENT_INDICATORS,
     *mut fmi3Float64
 );
 no_states!(
     fmi3GetContinuousStates,
-    Call::GetContinuousStates,
+    calls::GET_CONTINUOUS_STATES,
     *mut fmi3Float64
 );
 no_states!(
     fmi3GetNominalsOfContinuousStates,
-    Call::GetNominalsOfContinuousStates,
+    calls::GET_NOMINALS_OF_CONTINUOUS_STATES,
     *mut fmi3Float64
 );
 

@@ -8,15 +8,15 @@ use fmi_sys::fmi3::{
     fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3ValueReference,
 };
 
+use super::calls;
 use crate::ffi::guard::outside_the_table;
 use crate::ffi::values::{self, Arrays};
 use crate::instance::Instance;
-use crate::instance::modes::Call;
 use crate::instance::refusal::{CallResult, Refusal};
 use crate::interface::variables::vr;
 
 /// The FMI 3.0 Float64 setter: the Reals, and time, which is not settable. Time is not in the
-/// core's table, so setting it is refused there as an unknown reference; only then is the
+/// instance's setters, so setting it is refused there as an unknown reference; only then is the
 /// refusal told more exactly (on the failing path alone, so a good call pays nothing for it).
 fn set_float64s(instance: &mut Instance, vrs: &[u32], values: &[f64]) -> CallResult<()> {
     instance
@@ -27,8 +27,6 @@ fn set_float64s(instance: &mut Instance, vrs: &[u32], values: &[f64]) -> CallRes
         })
 }
 
-/// The FMI 3.0 get or set entry point of one type on the core's accessors, on the hot path
-/// (see [`get_set_pair`]).
 /// The FMI 3.0 get (`*mut`) or set (`*const`) entry point of one type: the arrays as the C
 /// call gives them, then the instance's accessor.
 macro_rules! values_entry {
@@ -59,42 +57,42 @@ values_entry!(
     fmi3GetFloat64,
     get,
     *mut fmi3Float64,
-    Call::GetReal,
+    &calls::GET_FLOAT64,
     Instance::get_reals_and_time
 );
 values_entry!(
     fmi3SetFloat64,
     set,
     *const fmi3Float64,
-    Call::SetReal,
+    &calls::SET_FLOAT64,
     set_float64s
 );
 values_entry!(
     fmi3GetInt32,
     get,
     *mut fmi3Int32,
-    Call::GetInteger,
+    &calls::GET_INT32,
     Instance::get_integers
 );
 values_entry!(
     fmi3SetInt32,
     set,
     *const fmi3Int32,
-    Call::SetInteger,
+    &calls::SET_INT32,
     Instance::set_integers
 );
 values_entry!(
     fmi3GetBoolean,
     get,
     *mut fmi3Boolean,
-    Call::GetBoolean,
+    &calls::GET_BOOLEAN,
     Instance::get_booleans
 );
 values_entry!(
     fmi3SetBoolean,
     set,
     *const fmi3Boolean,
-    Call::SetBoolean,
+    &calls::SET_BOOLEAN,
     Instance::set_booleans
 );
 

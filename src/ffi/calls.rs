@@ -1,0 +1,52 @@
+//! A function's place in the call sequence of its FMI version: its name, its interface, and
+//! the set of the instance's modes it may be called in, one bit per mode (as the
+//! Reference-FMUs' masks). Each version writes its own table in its own states' names
+//! (`fmi2/calls.rs`, `fmi3/calls.rs`); the guard asks [`Function::check`] before any body runs.
+
+use crate::instance::modes::{Interface, Mode};
+use crate::instance::refusal::{CallResult, Refusal};
+
+/// The bit of `mode` in a function's set of allowed modes.
+pub const fn bit(mode: Mode) -> u16 {
+    1 << mode.code()
+}
+
+/// One row of a version's table.
+pub struct Function {
+    /// The C name, which goes in front of every message of the call.
+    pub name: &'static str,
+    /// The interface the function belongs to; `None` for those both interfaces have.
+    pub interface: Option<Interface>,
+    /// The modes it may be called in, as [`bit`]s.
+    pub allowed: u16,
+    /// The version's name of a mode (FMI 3.0's Step Mode is FMI 2.0's StepComplete).
+    pub state_name: fn(Mode) -> &'static str,
+}
+
+impl Function {
+    /// Whether the function may be called now on an instance of `interface` in `mode`; if not,
+    /// a refusal naming the other interface, or the state in the version's own words.
+    #[inline]
+    pub fn check(&self, interface: Interface, mode: Mode) -> CallResult<()> {
+        if let Some(own) = self.interface
+            && own != interface
+        {
+            return Err(Refusal::OtherInterface {
+                call: own,
+                instance: interface,
+            });
+        }
+        if self.allows(mode) {
+            Ok(())
+        } else {
+            Err(Refusal::OutOfSequence {
+                state: (self.state_name)(mode),
+            })
+        }
+    }
+
+    #[inline]
+    pub fn allows(&self, mode: Mode) -> bool {
+        self.allowed & bit(mode) != 0
+    }
+}

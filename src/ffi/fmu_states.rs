@@ -7,7 +7,7 @@ use fmi_sys::fmi2::{fmi2Component, fmi2FMUstate, fmi2Status, fmi2Status_fmi2OK};
 use crate::ffi::calls::Function;
 use crate::ffi::guard::null_argument;
 use crate::ffi::guard::{Component, guard, slice, slice_mut};
-use crate::instance::Instance;
+use crate::instance::State;
 use crate::instance::saved_state;
 
 /// The master's `fmi2FMUstate` variable behind `state`, for the functions that take its address.
@@ -30,15 +30,11 @@ fn state_slot<'a>(
     }
 }
 
-/// Stores `instance` into the master's variable: a new state for NULL, else the live state there.
-fn store_state(
-    component: &mut Component,
-    slot: &mut fmi2FMUstate,
-    instance: Instance,
-) -> fmi2Status {
+/// Stores `state` into the master's variable: a new state for NULL, else the live state there.
+fn store_state(component: &mut Component, slot: &mut fmi2FMUstate, state: State) -> fmi2Status {
     if slot.is_null() {
-        *slot = component.new_state(instance);
-    } else if !component.overwrite_state(*slot, instance) {
+        *slot = component.new_state(state);
+    } else if !component.overwrite_state(*slot, state) {
         return component.fail("*FMUstate is neither NULL nor a live state of this instance");
     }
     fmi2Status_fmi2OK
@@ -69,7 +65,7 @@ pub unsafe fn set(
     state: fmi2FMUstate,
 ) -> fmi2Status {
     guard(c, function, |component| {
-        match component.state(state).map(|saved| saved.instance.clone()) {
+        match component.state(state).map(|saved| saved.state.clone()) {
             Some(saved) => {
                 let result = component.instance.restore(&saved);
                 component.status(result)
@@ -113,7 +109,7 @@ pub unsafe fn serialized_size(
     guard(c, function, |component| {
         let length = component
             .state(state)
-            .map(|saved| saved_state::to_bytes(&saved.instance).len());
+            .map(|saved| saved_state::to_bytes(&saved.state).len());
         // SAFETY: NULL or writable.
         let (Some(length), Some(size)) = (length, unsafe { size.as_mut() }) else {
             return component
@@ -136,7 +132,7 @@ pub unsafe fn serialize(
     guard(c, function, |component| {
         let Some(serialized) = component
             .state(state)
-            .map(|saved| saved_state::to_bytes(&saved.instance))
+            .map(|saved| saved_state::to_bytes(&saved.state))
         else {
             return component.fail("FMUstate is not a live state of this instance");
         };
@@ -174,7 +170,7 @@ pub unsafe fn deserialize(
             return null_argument(component, "serializedState");
         };
         match saved_state::from_bytes(input) {
-            Ok(instance) => store_state(component, slot, instance),
+            Ok(state) => store_state(component, slot, state),
             Err(e) => component.fail(&e),
         }
     })

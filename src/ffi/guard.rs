@@ -10,8 +10,8 @@ use fmi_sys::fmi2::{
 
 use super::calls::Function;
 use super::logger::Logger;
-use crate::instance::Instance;
 use crate::instance::refusal::{CallResult, Refusal};
+use crate::instance::{Instance, State};
 
 /// Marks live instances, so a stale or foreign pointer is refused instead of used. Its upper
 /// half is zero so that x86-64 compares all 64 bits with one instruction (an immediate is 32
@@ -32,8 +32,9 @@ pub struct Component {
     states: Vec<fmi2FMUstate>,
 }
 
+/// What an `fmi2FMUstate` points to.
 pub struct SavedState {
-    pub instance: Instance,
+    pub state: State,
 }
 
 impl Component {
@@ -125,10 +126,10 @@ impl Component {
 
 impl Component {
     /// A new FMU state owned by this instance.
-    pub fn new_state(&mut self, instance: Instance) -> fmi2FMUstate {
-        let state = Box::into_raw(Box::new(SavedState { instance })) as fmi2FMUstate;
-        self.states.push(state);
-        state
+    pub fn new_state(&mut self, state: State) -> fmi2FMUstate {
+        let saved = Box::into_raw(Box::new(SavedState { state })) as fmi2FMUstate;
+        self.states.push(saved);
+        saved
     }
 
     /// Where `pointer` stands among this instance's live states (compared, never read).
@@ -149,12 +150,12 @@ impl Component {
     }
 
     /// Overwrites one of this instance's live states; false if `s` is not one.
-    pub fn overwrite_state(&mut self, s: fmi2FMUstate, instance: Instance) -> bool {
+    pub fn overwrite_state(&mut self, s: fmi2FMUstate, state: State) -> bool {
         if !self.owns_state(s) {
             return false;
         }
         // SAFETY: a live state of this instance; no other reference to it is held.
-        unsafe { (*(s as *mut SavedState)).instance = instance };
+        unsafe { (*(s as *mut SavedState)).state = state };
         true
     }
 

@@ -60,7 +60,7 @@ pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {
 /// first sample index after that time, and the instants at and after that index: the likely
 /// answer for the next step, which starts where the last one ended. A cache, not state: it
 /// depends on nothing but Ts and that time, and every answer is checked against them (or
-/// computed afresh), so copies and comparisons of the instance ignore it.
+/// computed afresh); the instance keeps it beside its state, so saved states never hold it.
 #[derive(Clone, Copy, Debug)]
 pub struct SampleCache {
     ts: f64,
@@ -80,12 +80,6 @@ pub struct SampleCache {
 impl Default for SampleCache {
     fn default() -> Self {
         Self::for_period(0.0)
-    }
-}
-
-impl PartialEq for SampleCache {
-    fn eq(&self, _: &Self) -> bool {
-        true
     }
 }
 

@@ -9,8 +9,8 @@
 //! The interface digest rejects states of another FMU or another interface version; the check
 //! (FNV-1a over all bytes before it) rejects corrupt ones. Every field is validated on reading.
 
+use super::{InitialisedValve, State, StopTime};
 use crate::instance::modes::{Interface, Mode};
-use crate::instance::{InitialisedValve, Instance, StopTime};
 use crate::interface::variables::{self, fnv1a_128};
 use crate::model::{Friction, ModelKind, Valve};
 
@@ -28,26 +28,26 @@ fn check(bytes: &[u8]) -> u64 {
     fnv1a_128(bytes) as u64
 }
 
-pub fn to_bytes(instance: &Instance) -> Vec<u8> {
+pub fn to_bytes(state: &State) -> Vec<u8> {
     let mut body = Vec::with_capacity(96);
-    body.push(instance.state.code());
-    body.extend(instance.model.to_le_bytes());
+    body.push(state.mode.code());
+    body.extend(state.model.to_le_bytes());
     for x in [
-        instance.fs,
-        instance.fd,
-        instance.op,
-        instance.op_slope,
-        instance.ts,
-        instance.time,
+        state.fs,
+        state.fd,
+        state.op,
+        state.op_slope,
+        state.ts,
+        state.time,
     ] {
         body.extend(x.to_le_bytes());
     }
-    let stop_time = instance.stop_time.get();
+    let stop_time = state.stop_time.get();
     body.push(u8::from(stop_time.is_some()));
     body.extend(stop_time.unwrap_or(0.0).to_le_bytes());
-    body.push(instance.interface.code());
-    body.extend(instance.sampled_until.to_le_bytes());
-    match &instance.running {
+    body.push(state.interface.code());
+    body.extend(state.sampled_until.to_le_bytes());
+    match &state.running {
         None => body.push(0),
         Some(running) => {
             body.push(1);
@@ -110,7 +110,7 @@ impl<'a> Reader<'a> {
 }
 
 /// Parses and validates a serialized state; the error says what is wrong with it.
-pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
+pub fn from_bytes(bytes: &[u8]) -> Result<State, String> {
     let Some((signed, sum)) = bytes.split_last_chunk::<8>() else {
         return Err("the byte string is too short to be a StictionValve state".into());
     };
@@ -137,9 +137,9 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
     if check(signed) != u64::from_le_bytes(*sum) {
         return Err("the check sum does not match: the bytes are corrupt".into());
     }
-    let state_code = reader.u8()?;
-    let state = Mode::from_code(state_code)
-        .ok_or_else(|| format!("machine state code {state_code} is unknown"))?;
+    let mode_code = reader.u8()?;
+    let mode = Mode::from_code(mode_code)
+        .ok_or_else(|| format!("machine state code {mode_code} is unknown"))?;
     let model = i32::from_le_bytes(reader.take()?);
     let (fs, fd, op) = (reader.f64()?, reader.f64()?, reader.f64()?);
     let (op_slope, ts, time) = (reader.f64()?, reader.f64()?, reader.f64()?);
@@ -187,29 +187,29 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
         return Err(format!("the saved model parameter {model} is not a model"));
     }
     use Mode::*;
-    if state == Fatal
+    if mode == Fatal
         || (running.is_some()
             != matches!(
-                state,
+                mode,
                 StepComplete | EventMode | ContinuousTimeMode | Terminated
             ))
     {
         return Err(format!(
-            "the saved machine state {state} does not fit the saved valve"
+            "the saved machine state {mode} does not fit the saved valve"
         ));
     }
-    let of_interface = match state {
+    let of_interface = match mode {
         StepComplete => Some(Interface::CoSimulation),
         EventMode | ContinuousTimeMode => Some(Interface::ModelExchange),
         _ => None,
     };
     if of_interface.is_some_and(|i| i != interface) {
         return Err(format!(
-            "the saved machine state {state} is not one of {interface}"
+            "the saved machine state {mode} is not one of {interface}"
         ));
     }
-    Ok(Instance {
-        state,
+    Ok(State {
+        mode,
         fs,
         fd,
         model,
@@ -221,16 +221,16 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
         running,
         interface,
         sampled_until,
-        samples: Default::default(),
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::instance::Instance;
     use crate::interface::variables::vr;
 
-    fn stepped() -> Instance {
+    fn stepped() -> State {
         let mut instance = Instance::new();
         instance.setup_experiment(0.0, Some(5.0)).unwrap();
         instance.enter_initialization_mode().unwrap();
@@ -240,14 +240,14 @@ mod tests {
             instance.set_reals(&[vr::OP], &[op]).unwrap();
             instance.do_step(k as f64 * 0.01, 0.01, |_| {}).unwrap();
         }
-        instance
+        instance.snapshot()
     }
 
     #[test]
     fn round_trips_every_state() {
-        let instance = stepped();
-        assert_eq!(from_bytes(&to_bytes(&instance)), Ok(instance));
-        let fresh = Instance::new();
+        let state = stepped();
+        assert_eq!(from_bytes(&to_bytes(&state)), Ok(state));
+        let fresh = Instance::new().snapshot();
         assert_eq!(from_bytes(&to_bytes(&fresh)), Ok(fresh));
     }
 
@@ -268,7 +268,7 @@ mod tests {
     #[test]
     fn a_stop_time_without_its_flag_is_refused() {
         // Found by the fuzzer: such bytes read back as a state that writes other bytes.
-        let bytes = to_bytes(&Instance::new());
+        let bytes = to_bytes(&Instance::new().snapshot());
         let body_start = 8 + 2 + 16 + 4;
         let stop_at = body_start + 1 + 4 + 6 * 8 + 1;
         let mut body = bytes[body_start..bytes.len() - 8].to_vec();

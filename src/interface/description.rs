@@ -14,7 +14,7 @@ pub const DEFAULT_STEP_SIZE: f64 = 0.01;
 
 /// Who made the FMU, when and how: the root attributes both versions' descriptions carry.
 #[derive(Serialize)]
-pub(crate) struct Provenance {
+struct Provenance {
     #[serde(rename = "@description")]
     description: &'static str,
     #[serde(rename = "@author")]
@@ -33,7 +33,7 @@ pub(crate) struct Provenance {
     variable_naming_convention: &'static str,
 }
 
-pub(crate) fn provenance(generated_at: &str) -> Provenance {
+fn provenance(generated_at: &str) -> Provenance {
     Provenance {
         description: DESCRIPTION,
         author: AUTHOR,
@@ -49,7 +49,7 @@ pub(crate) fn provenance(generated_at: &str) -> Provenance {
 /// What every variable element of either version begins with: name, value reference,
 /// description, causality, variability.
 #[derive(Serialize)]
-pub(crate) struct VariableHeader {
+struct VariableHeader {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@valueReference")]
@@ -62,7 +62,7 @@ pub(crate) struct VariableHeader {
     variability: &'static str,
 }
 
-pub(crate) fn variable_header(v: &Variable) -> VariableHeader {
+fn variable_header(v: &Variable) -> VariableHeader {
     VariableHeader {
         name: v.name,
         value_reference: v.vr,
@@ -74,7 +74,7 @@ pub(crate) fn variable_header(v: &Variable) -> VariableHeader {
 
 /// A variable's start, min and max as the XML writes them (integers without a point).
 #[derive(Serialize)]
-pub(crate) struct ValueAttributes {
+struct ValueAttributes {
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<String>,
     #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
@@ -83,7 +83,7 @@ pub(crate) struct ValueAttributes {
     max: Option<String>,
 }
 
-pub(crate) fn value_attributes(v: &Variable) -> ValueAttributes {
+fn value_attributes(v: &Variable) -> ValueAttributes {
     let bound = |b: Option<f64>| match v.var_type {
         VarType::Integer => b.map(|x| format!("{}", x as i64)),
         _ => b.map(|x| format!("{x}")),
@@ -99,13 +99,13 @@ pub(crate) fn value_attributes(v: &Variable) -> ValueAttributes {
 }
 
 #[derive(Serialize)]
-pub(crate) struct UnitDefinitions {
+struct UnitDefinitions {
     #[serde(rename = "Unit")]
     units: Vec<Unit>,
 }
 
 #[derive(Serialize)]
-pub(crate) struct Unit {
+struct Unit {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "BaseUnit")]
@@ -114,7 +114,7 @@ pub(crate) struct Unit {
 
 /// The unit's relation to SI (the same element in FMI 2.0 and FMI 3.0).
 #[derive(Serialize)]
-pub(crate) struct BaseUnit {
+struct BaseUnit {
     #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
     s: Option<i32>,
     #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
@@ -122,13 +122,13 @@ pub(crate) struct BaseUnit {
 }
 
 #[derive(Serialize)]
-pub(crate) struct LogCategories {
+struct LogCategories {
     #[serde(rename = "Category")]
     categories: Vec<Category>,
 }
 
 #[derive(Serialize)]
-pub(crate) struct Category {
+struct Category {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@description")]
@@ -136,7 +136,7 @@ pub(crate) struct Category {
 }
 
 #[derive(Serialize)]
-pub(crate) struct DefaultExperiment {
+struct DefaultExperiment {
     #[serde(rename = "@startTime")]
     start_time: f64,
     #[serde(rename = "@stopTime")]
@@ -146,7 +146,7 @@ pub(crate) struct DefaultExperiment {
 }
 
 /// The parts both versions' descriptions share: units, log categories, default experiment.
-pub(crate) fn unit_definitions() -> UnitDefinitions {
+fn unit_definitions() -> UnitDefinitions {
     UnitDefinitions {
         units: variables::units()
             .into_iter()
@@ -168,7 +168,7 @@ pub(crate) fn unit_definitions() -> UnitDefinitions {
     }
 }
 
-pub(crate) fn log_categories() -> LogCategories {
+fn log_categories() -> LogCategories {
     LogCategories {
         categories: LOG_CATEGORIES
             .iter()
@@ -177,7 +177,7 @@ pub(crate) fn log_categories() -> LogCategories {
     }
 }
 
-pub(crate) fn default_experiment() -> DefaultExperiment {
+fn default_experiment() -> DefaultExperiment {
     DefaultExperiment {
         start_time: 0.0,
         stop_time: DEFAULT_STOP_TIME,

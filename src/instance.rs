@@ -30,7 +30,7 @@ mod tests;
 mod values;
 
 pub use model_exchange::EventInfo;
-pub use step::{InitialisedValve, MAX_VARYING_SAMPLES_PER_STEP, StepEvent};
+pub use step::{InitialisedValve, StepEvent};
 use stop_time::StopTime;
 
 /// Everything an FMU state holds, and nothing else: a saved state is a clone, compared whole.

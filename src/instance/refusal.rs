@@ -5,8 +5,8 @@
 
 use std::fmt;
 
-use crate::instance::MAX_VARYING_SAMPLES_PER_STEP;
 use crate::instance::modes::{Interface, Mode};
+use crate::instance::sampling::MAX_VARYING_SAMPLES_PER_STEP;
 use crate::interface::variables::{VarType, Variable, vr};
 use crate::model::{FrictionError, ModelKind};
 

@@ -50,6 +50,10 @@ const FAST_COUNT_LIMIT: i64 = (MAX_SAMPLE_INDEX as i64) / 2;
 /// Sample indices beyond this are not exact in a float (2^52), so instants would blur.
 pub const MAX_SAMPLE_INDEX: f64 = 4_503_599_627_370_496.0;
 
+/// Most samples one step may compute while OP varies (about a second of work); a held OP
+/// reaches a fixed point and costs nothing however long the step.
+pub const MAX_VARYING_SAMPLES_PER_STEP: i64 = 100_000_000;
+
 /// The sample indices n with t < n·Ts <= t + h; `None` when t or t + h lies more than
 /// [`MAX_SAMPLE_INDEX`] sample periods from 0.
 pub fn samples_in(t: f64, h: f64, ts: f64) -> Option<Range<i64>> {

@@ -3,6 +3,7 @@
 
 use super::{Instance, time_tolerance};
 use crate::instance::refusal::{CallResult, Refusal};
+use crate::instance::sampling::MAX_VARYING_SAMPLES_PER_STEP;
 use crate::model::{Friction, Output, Valve};
 
 /// The valve once initialised: validated friction, the chosen model's state, and that state's
@@ -123,10 +124,6 @@ impl Instants {
         }
     }
 }
-
-/// Most samples one step may compute while OP varies (about a second of work); a held OP
-/// reaches a fixed point and costs nothing however long the step.
-pub const MAX_VARYING_SAMPLES_PER_STEP: i64 = 100_000_000;
 
 impl Instance {
     /// The step (t, t + h]. With Ts = 0 it samples the OP that was set for `t`; with Ts > 0 it

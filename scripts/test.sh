@@ -9,6 +9,8 @@ cargo clippy --workspace --all-targets -- -D warnings
 cargo build --workspace
 cargo test --workspace
 cargo run --release -p packaging
+# The wheels, each with both FMUs (tests/python/test_wheels.py checks them and installs one).
+bash scripts/wheels.sh
 # -rs lists what was skipped; STICTION_NO_SKIPS=1 makes any skip (an unpackaged platform) fail.
 STICTION_NO_SKIPS=1 .venv/bin/python -m pytest -q -rs tests/python
 bash scripts/leak-check.sh

@@ -14,12 +14,15 @@ model and says which the record cannot tell apart.
     found = stictionvalve.detect(op, pv, ts=10.0)            # found.stiction, .score, .S, .J
 
 whether a plant record's valve sticks, how much, and how sure (`detection`, SPEC section 9).
+
+    path = stictionvalve.fmu_path(fmi_version=2)             # the FMU a wheel carries
 """
 
 import numpy as np
 
 from ._native import model_names
 from ._native import simulate as _simulate
+from .fmus import fmu_path
 
 MODELS = tuple(model_names())
 
@@ -40,7 +43,7 @@ def __getattr__(name):
 
 
 __all__ = ["MODELS", "Detection", "LoopFit", "ValveFit", "compare_models", "detect",
-           "fit_loop", "fit_valve", "simulate"]
+           "fit_loop", "fit_valve", "fmu_path", "simulate"]
 
 
 def simulate(op, fs, fd, model="revised", ts=0.01):

@@ -79,3 +79,17 @@ def test_the_package_is_built_from_the_valve_crate_alone():
     crates = {line.split()[0] for line in tree.splitlines() if line.strip()}
     assert "valve" in crates and "stiction_valve" not in crates
     assert not crates & {"fmi-sys", "bindgen", "clang-sys"}, crates
+
+
+def test_fmu_path_names_the_packaged_fmu_or_says_where_to_get_one():
+    with pytest.raises(ValueError, match="fmi_version must be 2 or 3"):
+        stictionvalve.fmu_path(fmi_version=4)
+    for version in (2, 3):
+        # A source install carries no FMUs (a wheel does: test_wheels.py); either way the
+        # answer is an existing archive or an error that says how to get one.
+        try:
+            path = stictionvalve.fmu_path(fmi_version=version)
+        except FileNotFoundError as missing:
+            assert "scripts/wheels.sh" in str(missing) and "packaging" in str(missing)
+        else:
+            assert path.endswith(f"fmi{version}/StictionValve.fmu")

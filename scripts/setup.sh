@@ -7,7 +7,8 @@
 #   the pinned PyPI package ziglang in the venv);
 # - a Python venv with the pinned requirements.txt;
 # - with --for-tests, also rcodesign (the apple-codesign crate), the second verifier of the
-#   macOS binary's ad-hoc signature.
+#   macOS binary's ad-hoc signature, and Chromium with its driver (Debian's chromium and
+#   chromium-driver), the browser the documentation site's test opens it in.
 # Safe to run again: each step is skipped when it is already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,6 +23,11 @@ command -v aarch64-linux-gnu-gcc >/dev/null || missing+=(gcc-aarch64-linux-gnu)
 command -v qemu-aarch64 >/dev/null || missing+=(qemu-user)
 command -v wine >/dev/null || missing+=(wine wine64)
 compgen -G '/usr/bin/llvm-lipo*' >/dev/null || missing+=(llvm)
+if [ "${1:-}" = "--for-tests" ]; then
+  # The documentation site's test opens it in a real browser.
+  command -v chromium >/dev/null || missing+=(chromium)
+  command -v chromedriver >/dev/null || missing+=(chromium-driver)
+fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]} (apt)"
   export DEBIAN_FRONTEND=noninteractive

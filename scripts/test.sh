@@ -11,6 +11,8 @@ cargo test --workspace
 cargo run --release -p packaging
 # The wheels, each with both FMUs (tests/python/test_wheels.py checks them and installs one).
 bash scripts/wheels.sh
+# The documentation site, which tests/python/test_docs_site.py opens in headless Chromium.
+.venv/bin/python python/docs_site.py
 # -rs lists what was skipped; STICTION_NO_SKIPS=1 makes any skip (an unpackaged platform) fail.
 STICTION_NO_SKIPS=1 .venv/bin/python -m pytest -q -rs tests/python
 bash scripts/leak-check.sh

@@ -179,7 +179,9 @@ def sweep_command(args):
 COMMAND_EXTRAS = {"fit": ("fit",), "detect": ("fit",), "sweep": ("sweep",)}
 
 
-def main(argv=None):
+def parser():
+    """The `stictionvalve` command's parser, and the detect command's runner (None when the
+    [fit] extra is missing). The documentation's CLI reference is written from it."""
     from . import MODELS
 
     parser = argparse.ArgumentParser(prog="stictionvalve", description=__doc__.split("\n\n")[0])
@@ -230,7 +232,7 @@ def main(argv=None):
     plant.add_argument("--external", type=float, default=0.0,
                        help="an outside oscillating load of this amplitude (%% of travel)")
     plant.add_argument("--fault", choices=["dead", "frozen"], help="a sensor fault on PV")
-    from .extras import MissingExtra, require
+    from .extras import MissingExtra
 
     try:
         from .detection import command as detect_command
@@ -241,7 +243,14 @@ def main(argv=None):
         commands.add_parser("detect", help="needs the [fit] extra").add_argument(
             "arguments", nargs=argparse.REMAINDER)
         detect = None
-    args = parser.parse_args(argv)
+    return parser, detect
+
+
+def main(argv=None):
+    from .extras import MissingExtra, require
+
+    command_parser, detect = parser()
+    args = command_parser.parse_args(argv)
     command = {"fit": fit_command, "sweep": sweep_command, "detect": detect}[args.command]
 
     try:

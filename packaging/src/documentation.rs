@@ -179,7 +179,10 @@ fs &gt;= 0 and |fd| &lt;= fs (fd &lt; 0 when J &gt; S). fs = fd = 0 is an ideal 
 <h2>Platforms</h2>\n<table><tr><th>folder</th><th>built for</th><th>minimum OS</th></tr>\n{platforms}</table>\n\
 <h2>The stiction signature</h2>\n<p>OP-MV phase plot of the revised model, nominal valve \
 (fs = 32.22 %, fd = 26.72 %), OP = 50 + 45 sin(2&pi;t/4 s) sampled every 0.01 s. The dashed line is \
-an ideal valve.</p>\n{}\n<p><small>{token} {guid}</small></p>\n</body></html>\n",
+an ideal valve.</p>\n{}\n\
+<h2>Reference results</h2>\n<p>The ISA-75.25.01 dynamic test with its stimuli and reference MV, for any \
+importer to re-run (FMI-LS-REF, <code>extra/org.fmi-standard.fmi-ls-ref/</code>): see \
+<a href=\"fmi-ls-ref.txt\">fmi-ls-ref.txt</a>.</p>\n<p><small>{token} {guid}</small></p>\n</body></html>\n",
         phase_svg(points)
     )
 }

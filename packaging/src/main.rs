@@ -2,8 +2,10 @@
 //! [`platforms::PLATFORMS`] (or those `STICTION_PLATFORMS` names: `host`, or folder names
 //! separated by commas), writes `modelDescription.xml` from the variable table, and zips
 //! `target/fmu/StictionValve.fmu` with the libraries, `documentation/index.html`, the licence
-//! texts in `documentation/licenses/` and the icon (`model.png`; FMI 3.0:
-//! `terminalsAndIcons/icon.png`). It also writes `target/fmu/platforms.json`, the table the tests read.
+//! texts in `documentation/licenses/`, the icon (`model.png`; FMI 3.0:
+//! `terminalsAndIcons/icon.png`) and the FMI-LS-REF reference experiment
+//! (`extra/org.fmi-standard.fmi-ls-ref/`). It also writes `target/fmu/platforms.json`, the
+//! table the tests read.
 //!
 //! `-- --panic-probe` instead builds, for every platform that runs here, a test library with
 //! the `panic-probe` feature into `target/panic-probe/<folder>/` (never into an FMU).
@@ -15,6 +17,8 @@ mod icon;
 mod macho;
 mod phase_loop;
 mod platforms;
+mod reference_results;
+mod terminals;
 
 use std::error::Error;
 use std::fs;
@@ -114,6 +118,15 @@ fn write_fmu(
     }
     zip.start_file(icon_path, options)?;
     zip.write_all(&icon::model_png(points)?)?;
+    if version == documentation::Version::Fmi3 {
+        zip.start_file(terminals::PATH, options)?;
+        zip.write_all(terminals::terminals_xml().as_bytes())?;
+    }
+    // FMI-LS-REF: the reference experiment, its parameters, stimuli and results.
+    for (name, text) in reference_results::files()? {
+        zip.start_file(name, options)?;
+        zip.write_all(text.as_bytes())?;
+    }
     zip.finish()?;
     Ok(())
 }

@@ -139,3 +139,21 @@ def test_the_fmi2_archive_holds_apple_silicon_alone_as_fmi2_0_4_names_it(fmu, fm
             checked += 1
     if "darwin64" in TABLE["packaged"]:
         assert checked == 1, "aarch64-darwin beside darwin64"
+
+
+def test_the_terminals_file_follows_the_schema_and_names_the_connectors(fmu3):
+    import os
+
+    import fmpy
+    from lxml import etree
+
+    schema_path = os.path.join(os.path.dirname(fmpy.__file__), "schema", "fmi3",
+                               "fmi3TerminalsAndIcons.xsd")
+    schema = etree.XMLSchema(etree.parse(schema_path))
+    with zipfile.ZipFile(fmu3) as z:
+        document = etree.fromstring(z.read("terminalsAndIcons/terminalsAndIcons.xml"))
+    assert schema.validate(document), schema.error_log
+    md = read_model_description(str(fmu3))
+    connectors = {v.name for v in md.modelVariables if v.causality in ("input", "output")}
+    members = {m.get("variableName") for m in document.iter("TerminalMemberVariable")}
+    assert members == connectors == {"OP", "MV", "stuck"}

@@ -20,13 +20,17 @@ def test_fmpy_finds_no_problem(fmu):
 
 def test_archive_holds_only_what_belongs(fmu):
     # Exactly the packaged platforms' libraries (the packager's table), the description, the
-    # documentation and the icon.
+    # documentation, the icon and the FMI-LS-REF reference experiment.
     table = platforms.table()
     libraries = platforms.fmi2_library_names(table)
     names = set(zipfile.ZipFile(fmu).namelist())
     required = {"modelDescription.xml", "model.png", "documentation/index.html"} | libraries
     assert required <= names
-    extra = {n for n in names - required if not n.startswith("documentation/")}
+    reference_files = {f"extra/org.fmi-standard.fmi-ls-ref/{n}" for n in (
+        "fmi-ls-manifest.xml", "isa-dynamic.xml", "isa-nominal.ssv", "isa-dynamic-in.csv",
+        "isa-dynamic-ref.csv")}
+    assert reference_files <= names
+    extra = {n for n in names - required - reference_files if not n.startswith("documentation/")}
     assert not extra, extra
 
 

@@ -1,10 +1,10 @@
-//! The step of either FMI version (a Co-Simulation step), with its events logged when the
-//! master asked for them.
+//! The samples of either FMI version, a Co-Simulation step or a Model Exchange event
+//! iteration, with their events logged when the master asked for them.
 
 use crate::ffi::guard::Component;
 use crate::ffi::logger::Logger;
-use crate::instance::StepEvent;
 use crate::instance::refusal::CallResult;
+use crate::instance::{EventInfo, StepEvent};
 
 /// The step (t, t + h] of either version, its events logged when the master asked for them.
 pub fn step(component: &mut Component, t: f64, h: f64) -> CallResult<()> {
@@ -18,8 +18,20 @@ pub fn step(component: &mut Component, t: f64, h: f64) -> CallResult<()> {
     }
 }
 
+/// The event iteration of either version (the samples up to the master's time).
+pub fn new_discrete_states(component: &mut Component) -> CallResult<EventInfo> {
+    let logger = &component.logger;
+    if logger.events_enabled() {
+        component
+            .instance
+            .new_discrete_states(|event| log_step_event(logger, event))
+    } else {
+        component.instance.new_discrete_states(|_| {})
+    }
+}
+
 /// Logs a step event.
-pub fn log_step_event(logger: &Logger, event: StepEvent) {
+fn log_step_event(logger: &Logger, event: StepEvent) {
     logger.event(&describe(event));
 }
 

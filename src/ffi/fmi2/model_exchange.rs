@@ -8,7 +8,7 @@ use fmi_sys::fmi2::{
 use super::calls;
 use crate::ffi::guard::guard;
 use crate::ffi::lifecycle::{self, no_states};
-use crate::ffi::step::log_step_event;
+use crate::ffi::step;
 
 /// # Safety
 /// `c` is NULL or an instance of this FMU.
@@ -29,14 +29,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
         let Some(info) = (unsafe { event_info.as_mut() }) else {
             return component.fail("fmi2eventInfo is a NULL pointer");
         };
-        let logger = &component.logger;
-        let log_events = logger.events_enabled();
-        let result = component.instance.new_discrete_states(|event| {
-            if log_events {
-                log_step_event(logger, event);
-            }
-        });
-        match result {
+        match step::new_discrete_states(component) {
             Ok(events) => {
                 *info = fmi2EventInfo {
                     newDiscreteStatesNeeded: 0,

@@ -7,7 +7,7 @@ use fmi_sys::fmi3::{fmi3Boolean, fmi3Float64, fmi3Instance, fmi3Status, fmi3Stat
 use super::calls;
 use crate::ffi::guard::{guard, outside_the_table};
 use crate::ffi::lifecycle::{self, no_states};
-use crate::ffi::step::log_step_event;
+use crate::ffi::step;
 use crate::instance::refusal::Refusal;
 
 /// # Safety
@@ -41,14 +41,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
                 what: "one of the out-arguments",
             });
         };
-        let logger = &component.logger;
-        let log_events = logger.events_enabled();
-        let result = component.instance.new_discrete_states(|event| {
-            if log_events {
-                log_step_event(logger, event);
-            }
-        });
-        match result {
+        match step::new_discrete_states(component) {
             Ok(events) => {
                 *again = false;
                 *terminate = false;

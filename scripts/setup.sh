@@ -8,7 +8,8 @@
 # - a Python venv with the pinned requirements.txt;
 # - with --for-tests, also rcodesign (the apple-codesign crate), the second verifier of the
 #   macOS binary's ad-hoc signature, and Chromium with its driver (Debian's chromium and
-#   chromium-driver), the browser the documentation site's test opens it in.
+#   chromium-driver), the browser the documentation site's test opens it in, and an aarch64
+#   Python from Debian's arm64 packages (scripts/arm64-python.sh) for qemu to run a wheel in.
 # Safe to run again: each step is skipped when it is already done.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -64,6 +65,8 @@ PATH="$PWD/.venv/bin:$PATH" .venv/bin/python -m pip install -q --disable-pip-ver
   --no-build-isolation --no-deps --force-reinstall ./stictionvalve-py
 
 if [ "${1:-}" = "--for-tests" ]; then
+  # An aarch64 Python (Debian's arm64 packages, unpacked) for qemu to run the aarch64 wheel.
+  bash scripts/arm64-python.sh
   codesign_version=0.29.0
   if [ "$(rcodesign --version 2>/dev/null || true)" != "apple-codesign $codesign_version" ]; then
     echo "setup: installing rcodesign $codesign_version (apple-codesign; a few minutes)"

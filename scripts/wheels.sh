@@ -10,7 +10,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$PWD/.venv/bin:$PATH"
 
-if [[ ! -f target/fmu/StictionValve.fmu || ! -f target/fmu/fmi3/StictionValve.fmu ]]; then
+# Every platform's binary in the FMUs a wheel carries: a host-only packaging is redone.
+every_platform() {
+  python3 -c 'import json, sys; t = json.load(open("target/fmu/platforms.json"))
+sys.exit(len(t["packaged"]) != len(t["platforms"]))' 2>/dev/null
+}
+if [[ ! -f target/fmu/StictionValve.fmu || ! -f target/fmu/fmi3/StictionValve.fmu ]] \
+    || ! every_platform; then
   cargo run --release -p packaging
 fi
 fmus=stictionvalve-py/python/stictionvalve/fmus

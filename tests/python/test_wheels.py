@@ -1,12 +1,14 @@
 """The wheels of scripts/wheels.sh (target/wheels/), one per desk: their tags and files, their
 metadata, each binary's format, exports and floor (glibc 2.17; macOS slices, minimum OS and
-ad-hoc signature; Windows' python3.dll), the FMUs inside them, and the x86_64 Linux wheel
-installed with plain pip into a fresh venv outside the repository and tried there. The other
-wheels are inspected, not run: no Python for them runs here."""
+ad-hoc signature; Windows' python3.dll), the FMUs inside them, the x86_64 Linux wheel
+installed with plain pip into a fresh venv outside the repository and tried there, and the
+aarch64 one run under qemu by Debian's arm64 Python (scripts/arm64-python.sh). The macOS and
+Windows wheels are inspected, not run: no Python for them runs here."""
 
 import base64
 import hashlib
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -187,3 +189,32 @@ def test_the_installed_wheel_detects(installed):
     found = answers["detect"]
     assert found["stiction"] in (True, False, None)
     assert {"score", "reason", "methods", "quality"} <= set(found)
+
+
+ARM64_PYTHON = ROOT / "target" / "arm64-python" / "root"
+
+
+def test_the_aarch64_wheel_runs_under_qemu_as_the_reference(wheels, tmp_path):
+    python = ARM64_PYTHON / "usr" / "bin" / "python3.11"
+    if not python.exists():
+        pytest.fail(f"{python} is missing: run `bash scripts/arm64-python.sh` first")
+    wheel = wheels["manylinux_2_17_aarch64.manylinux2014_aarch64"]
+    site = tmp_path / "site"
+    # pip of this machine installs the aarch64 wheels (ours and numpy's) for that Python.
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--disable-pip-version-check",
+                    "--target", str(site), "--platform", "manylinux2014_aarch64",
+                    "--python-version", "3.11", "--implementation", "cp",
+                    "--only-binary=:all:", str(wheel)], check=True)
+    script = ("import json, platform, numpy as np, stictionvalve\n"
+              "op = 50 + 8 * np.sin(np.arange(300) / 20)\n"
+              "mv, stuck = stictionvalve.simulate(op, fs=4.0, fd=3.0)\n"
+              "print(json.dumps({'machine': platform.machine(), 'op': op.tolist(),"
+              " 'mv': mv.tolist(), 'fmu': stictionvalve.fmu_path(3)}))\n")
+    env = {"QEMU_LD_PREFIX": str(ARM64_PYTHON), "PYTHONPATH": str(site),
+           "PATH": os.environ["PATH"]}
+    out = subprocess.run(["qemu-aarch64", str(python), "-c", script], check=True,
+                         capture_output=True, text=True, env=env, cwd=tmp_path)
+    answers = json.loads(out.stdout)
+    assert answers["machine"] == "aarch64"
+    assert answers["mv"] == list(reference.revised(np.array(answers["op"]), 4.0, 3.0))
+    assert Path(answers["fmu"]).read_bytes() == FMU3.read_bytes()

@@ -24,6 +24,28 @@ pub struct Function {
 }
 
 impl Function {
+    /// The row of a function both interfaces have, in a version's names of the states.
+    pub const fn common(
+        name: &'static str,
+        allowed: u16,
+        state_name: fn(Mode) -> &'static str,
+    ) -> Self {
+        Self {
+            name,
+            interface: None,
+            allowed,
+            state_name,
+        }
+    }
+
+    /// The same row for a function of one interface only.
+    pub const fn only_for(self, interface: Interface) -> Self {
+        Self {
+            interface: Some(interface),
+            ..self
+        }
+    }
+
     /// Whether the function may be called now on an instance of `interface` in `mode`; if not,
     /// a refusal naming the other interface, or the state in the version's own words.
     #[inline]

@@ -83,11 +83,25 @@ impl Mode {
     pub fn from_code(code: u8) -> Option<Self> {
         Self::ALL.into_iter().find(|s| s.code() == code)
     }
+
+    /// The mode's name, which is FMI 2.0's name of the state (FMI 3.0's table renames one).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Instantiated => "Instantiated",
+            Self::InitializationMode => "InitializationMode",
+            Self::StepComplete => "StepComplete",
+            Self::EventMode => "EventMode",
+            Self::ContinuousTimeMode => "ContinuousTimeMode",
+            Self::Terminated => "Terminated",
+            Self::Error => "Error",
+            Self::Fatal => "Fatal",
+        }
+    }
 }
 
 impl fmt::Display for Mode {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        fmt::Debug::fmt(self, f)
+        f.write_str(self.name())
     }
 }
 

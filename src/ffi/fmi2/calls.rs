@@ -25,40 +25,21 @@ const READABLE: u16 = INITIALIZATION_MODE | RUNNING | TERMINATED | ERROR;
 /// Integers, Booleans and Strings are discrete: not while the master integrates.
 const DISCRETE_SETTABLE: u16 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | EVENT_MODE;
 
+/// FMI 2.0's names of the states are the modes' own.
 fn state_name(mode: Mode) -> &'static str {
-    match mode {
-        Mode::Instantiated => "Instantiated",
-        Mode::InitializationMode => "InitializationMode",
-        Mode::StepComplete => "StepComplete",
-        Mode::EventMode => "EventMode",
-        Mode::ContinuousTimeMode => "ContinuousTimeMode",
-        Mode::Terminated => "Terminated",
-        Mode::Error => "Error",
-        Mode::Fatal => "Fatal",
-    }
+    mode.name()
 }
 
 const fn common(name: &'static str, allowed: u16) -> Function {
-    Function {
-        name,
-        interface: None,
-        allowed,
-        state_name,
-    }
+    Function::common(name, allowed, state_name)
 }
 
 const fn co_simulation(name: &'static str, allowed: u16) -> Function {
-    Function {
-        interface: Some(Interface::CoSimulation),
-        ..common(name, allowed)
-    }
+    common(name, allowed).only_for(Interface::CoSimulation)
 }
 
 const fn model_exchange(name: &'static str, allowed: u16) -> Function {
-    Function {
-        interface: Some(Interface::ModelExchange),
-        ..common(name, allowed)
-    }
+    common(name, allowed).only_for(Interface::ModelExchange)
 }
 
 // Common functions.

@@ -47,40 +47,24 @@ const DISCRETE_SETTABLE: u16 = INSTANTIATED
     | CLOCK_ACTIVATION_MODE
     | RECONFIGURATION_MODE;
 
+/// FMI 3.0 names the state between steps Step Mode; the others as FMI 2.0 does.
 fn state_name(mode: Mode) -> &'static str {
     match mode {
-        Mode::Instantiated => "Instantiated",
-        Mode::InitializationMode => "InitializationMode",
         Mode::StepComplete => "StepMode",
-        Mode::EventMode => "EventMode",
-        Mode::ContinuousTimeMode => "ContinuousTimeMode",
-        Mode::Terminated => "Terminated",
-        Mode::Error => "Error",
-        Mode::Fatal => "Fatal",
+        other => other.name(),
     }
 }
 
 const fn common(name: &'static str, allowed: u16) -> Function {
-    Function {
-        name,
-        interface: None,
-        allowed,
-        state_name,
-    }
+    Function::common(name, allowed, state_name)
 }
 
 const fn co_simulation(name: &'static str, allowed: u16) -> Function {
-    Function {
-        interface: Some(Interface::CoSimulation),
-        ..common(name, allowed)
-    }
+    common(name, allowed).only_for(Interface::CoSimulation)
 }
 
 const fn model_exchange(name: &'static str, allowed: u16) -> Function {
-    Function {
-        interface: Some(Interface::ModelExchange),
-        ..common(name, allowed)
-    }
+    common(name, allowed).only_for(Interface::ModelExchange)
 }
 
 // Common functions.

@@ -184,8 +184,8 @@ def parser():
     [fit] extra is missing). The documentation's CLI reference is written from it."""
     from . import MODELS
 
-    parser = argparse.ArgumentParser(prog="stictionvalve", description=__doc__.split("\n\n")[0])
-    commands = parser.add_subparsers(dest="command", required=True)
+    root = argparse.ArgumentParser(prog="stictionvalve", description=__doc__.split("\n\n")[0])
+    commands = root.add_subparsers(dest="command", required=True)
     fit = commands.add_parser("fit", help="fs and fd from an OP-MV record (or S, J from OP-PV)")
     fit.add_argument("file", help="CSV or Parquet file")
     fit.add_argument("--op", required=True, help="the OP column (%% of travel)")
@@ -243,7 +243,7 @@ def parser():
         commands.add_parser("detect", help="needs the [fit] extra").add_argument(
             "arguments", nargs=argparse.REMAINDER)
         detect = None
-    return parser, detect
+    return root, detect
 
 
 def main(argv=None):

@@ -275,4 +275,75 @@ mod tests {
             Err(crate::instance::refusal::Refusal::OtherInterface { .. })
         ));
     }
+
+    /// Every row against the states written out one by one, apart from the table's short
+    /// forms (RUNNING, ALIVE, READABLE...): I Instantiated, N InitializationMode,
+    /// S StepComplete, E EventMode, C ContinuousTimeMode, T Terminated, R Error.
+    #[test]
+    fn every_row_allows_exactly_its_listed_states() {
+        let rows: [(&Function, &str); 41] = [
+            (&INSTANTIATE, ""),
+            (&SET_DEBUG_LOGGING, "INSECTR"),
+            (&SETUP_EXPERIMENT, "I"),
+            (&ENTER_INITIALIZATION_MODE, "I"),
+            (&EXIT_INITIALIZATION_MODE, "N"),
+            (&TERMINATE, "SEC"),
+            (&RESET, "INSECTR"),
+            (&GET_REAL, "NSECTR"),
+            (&GET_INTEGER, "NSECTR"),
+            (&GET_BOOLEAN, "NSECTR"),
+            (&GET_STRING, "NSECTR"),
+            (&SET_REAL, "INSEC"),
+            (&SET_INTEGER, "INSE"),
+            (&SET_BOOLEAN, "INSE"),
+            (&SET_STRING, "INSE"),
+            (&GET_FMU_STATE, "INSECT"),
+            (&SET_FMU_STATE, "INSECTR"),
+            (&FREE_FMU_STATE, "INSECTR"),
+            (&SERIALIZED_FMU_STATE_SIZE, "INSECTR"),
+            (&SERIALIZE_FMU_STATE, "INSECTR"),
+            (&DESERIALIZE_FMU_STATE, "INSECTR"),
+            (&GET_DIRECTIONAL_DERIVATIVE, "NSECT"),
+            (&SET_REAL_INPUT_DERIVATIVES, "INS"),
+            (&GET_REAL_OUTPUT_DERIVATIVES, "ST"),
+            (&DO_STEP, "S"),
+            (&CANCEL_STEP, ""),
+            (&GET_STATUS, "STR"),
+            (&GET_REAL_STATUS, "STR"),
+            (&GET_INTEGER_STATUS, "STR"),
+            (&GET_BOOLEAN_STATUS, "STR"),
+            (&GET_STRING_STATUS, "STR"),
+            (&ENTER_EVENT_MODE, "EC"),
+            (&NEW_DISCRETE_STATES, "E"),
+            (&ENTER_CONTINUOUS_TIME_MODE, "E"),
+            (&COMPLETED_INTEGRATOR_STEP, "C"),
+            (&SET_TIME, "EC"),
+            (&SET_CONTINUOUS_STATES, "C"),
+            (&GET_DERIVATIVES, "ECTR"),
+            (&GET_EVENT_INDICATORS, "NECTR"),
+            (&GET_CONTINUOUS_STATES, "NECTR"),
+            (&GET_NOMINALS_OF_CONTINUOUS_STATES, "IECTR"),
+        ];
+        let letter = |mode: Mode| match mode {
+            Instantiated => 'I',
+            InitializationMode => 'N',
+            StepComplete => 'S',
+            EventMode => 'E',
+            ContinuousTimeMode => 'C',
+            Terminated => 'T',
+            Error => 'R',
+            Fatal => 'F',
+        };
+        for (row, listed) in rows {
+            for mode in Mode::ALL {
+                let expected = listed.contains(letter(mode));
+                assert_eq!(row.allows(mode), expected, "{} in {mode}", row.name);
+            }
+        }
+        assert_eq!(
+            rows.len(),
+            TABLE.len(),
+            "a row of the table is not listed here"
+        );
+    }
 }

@@ -213,4 +213,63 @@ mod tests {
             assert_eq!(three.allowed, two.allowed, "{} / {}", three.name, two.name);
         }
     }
+
+    /// Every row against its states written out one by one, in FMI 3.0's names:
+    /// I Instantiated, N InitializationMode, S StepMode, E EventMode, C ContinuousTimeMode,
+    /// T Terminated, R Error (this FMU's own).
+    #[test]
+    fn every_row_allows_exactly_its_listed_states() {
+        let rows: [(&Function, &str); 29] = [
+            (&INSTANTIATE, ""),
+            (&SET_DEBUG_LOGGING, "INSECTR"),
+            (&ENTER_INITIALIZATION_MODE, "I"),
+            (&EXIT_INITIALIZATION_MODE, "N"),
+            (&TERMINATE, "SEC"),
+            (&RESET, "INSECTR"),
+            (&GET_FLOAT64, "NSECTR"),
+            (&GET_INT32, "NSECTR"),
+            (&GET_BOOLEAN, "NSECTR"),
+            (&SET_FLOAT64, "INSEC"),
+            (&SET_INT32, "INSE"),
+            (&SET_BOOLEAN, "INSE"),
+            (&GET_FMU_STATE, "INSECT"),
+            (&SET_FMU_STATE, "INSECTR"),
+            (&FREE_FMU_STATE, "INSECTR"),
+            (&SERIALIZED_FMU_STATE_SIZE, "INSECTR"),
+            (&SERIALIZE_FMU_STATE, "INSECTR"),
+            (&DESERIALIZE_FMU_STATE, "INSECTR"),
+            (&DO_STEP, "S"),
+            (&ENTER_EVENT_MODE, "C"),
+            (&UPDATE_DISCRETE_STATES, "E"),
+            (&ENTER_CONTINUOUS_TIME_MODE, "E"),
+            (&COMPLETED_INTEGRATOR_STEP, "C"),
+            (&SET_TIME, "EC"),
+            (&SET_CONTINUOUS_STATES, "C"),
+            (&GET_CONTINUOUS_STATE_DERIVATIVES, "ECTR"),
+            (&GET_EVENT_INDICATORS, "NECTR"),
+            (&GET_CONTINUOUS_STATES, "NECTR"),
+            (&GET_NOMINALS_OF_CONTINUOUS_STATES, "IECTR"),
+        ];
+        let letter = |mode: Mode| match mode {
+            Instantiated => 'I',
+            InitializationMode => 'N',
+            StepComplete => 'S',
+            EventMode => 'E',
+            ContinuousTimeMode => 'C',
+            Terminated => 'T',
+            Error => 'R',
+            Fatal => 'F',
+        };
+        for (row, listed) in rows {
+            for mode in Mode::ALL {
+                let expected = listed.contains(letter(mode));
+                assert_eq!(row.allows(mode), expected, "{} in {mode}", row.name);
+            }
+        }
+        assert_eq!(
+            rows.len(),
+            TABLE.len(),
+            "a row of the table is not listed here"
+        );
+    }
 }

@@ -104,16 +104,17 @@ def loop_study(out_dir, count=50):
     plt.close(fig)
     quartiles = lambda e: " / ".join(f"{100 * q:.1f} %" for q in np.percentile(e, [25, 50, 75]))  # noqa: E731
     return "\n".join([
-        f"fit_loop (`stictionvalve.fit_loop`: outer grid over S and J, inner least squares of "
-        f"a first-order-plus-dead-time process in differences) on {count} loops drawn by `python/isa/loops.py` "
+        f"fit_loop (`stictionvalve.fit_loop`: outer grid over S and J, inner prediction-error "
+        f"fit of a physical process with dead time and of its noise model) on {count} loops "
+        "drawn by `python/isa/loops.py` "
         "(S 1-10 %, J/S 0.2-1, K 0.5-2, tau 5-50 s, dead time 1-10 s, SIMC PI, load noise, a "
         f"set-point step; 3,000 samples at 1 s). {len(cycling)} of them cycle without their "
         "load noise. Relative errors over the cycling loops, quartiles 25 / 50 / 75 %:", "",
         "| | S | J |", "|---|---|---|",
         f"| relative error | {quartiles(s_err)} | {quartiles(j_err)} |", "",
-        "The process is fitted in differences, so an offset and the drifting load do not "
-        "bias it (fitted on levels, a wrong J fitted the drift as well as the right one). A "
-        "loop whose J is below the load noise has no stick-slip pattern to fit.", "",
+        "The noise model is integrated, so an offset and the drifting load do not bias the "
+        "fit (fitted on levels, a wrong J fitted the drift as well as the right one). A loop "
+        "whose J is below the load noise has no stick-slip pattern to fit.", "",
         "![fit_loop study](fit_loop_study.png)"])
 
 
@@ -175,15 +176,14 @@ def dataset_study(out_dir, each=12, samples=4000, seed=99):
         f"{samples:,} samples), split by the dataset's oscillation label:", "",
         *table, "",
         "A loop without a stick-slip cycle (J at or below the load's standard deviation) has "
-        "nothing to fit: S and J come back anywhere, and the fit itself says so (a sticky "
-        "valve explains PV no better than a linear one: `fit.oscillates` is False). On the "
-        "oscillating loops S is found but J is underestimated: the process is fitted as an "
-        "equation error in differences, which white measurement noise biases (the pole comes "
-        "out too small, and a smaller slip jump fits the filtered cycle as well; without the "
-        "measurement noise the true J gives the smallest loss). An output-error inner fit "
-        "(the pole searched, the gain by least squares) was tried and did worse on the "
-        "study above, whose load is an equation error: the noise model decides, and "
-        "fit_loop does not estimate it.", "",
+        "little to fit, and the fit itself says so (a sticky valve explains PV no better than "
+        "a linear one: `fit.oscillates` and `fit.determined` are False). Before issue 22 the "
+        "process was an equation error in differences and its regressor held MV[k], which "
+        "already answers PV[k] through the controller: measurement noise dragged the pole "
+        "below 0 on 11 of these 24 loops and J came back a median 86 % low on the oscillating "
+        "ones. The regressor now stops at MV[k - 1] and the noise has a model of its own (an "
+        "integrated moving average, through the process or at PV), so white measurement "
+        "noise is taken for what it is.", "",
         "![fit_loop on the dataset's loops](fit_loop_dataset.png)"])
 
 

@@ -36,31 +36,46 @@ def draw(rng):
                       load_sd=rng.uniform(0.01, 0.1))
 
 
-def simulate(loop, rng, samples=3000, ts=1.0):
-    """(op, pv) of the loop: SIMC PI (tc = theta), a set-point step 40 -> 50 % at 100 s."""
+def simulate(loop, rng, samples=3000, ts=1.0, measurement_sd=0.0, integrating=False):
+    """(op, pv) of the loop: SIMC PI (tc = theta), a set-point step 40 -> 50 % at 100 s; with
+    white measurement noise of `measurement_sd` on the PV the controller and the record see;
+    `integrating`: PV[k + 1] = PV[k] + K ts / tau (MV[k - theta] - 40) (a level; K / tau per
+    second, balanced at MV = 40 %)."""
     tc = loop.dead_time * ts
-    kc = loop.time_constant / (loop.gain * (tc + loop.dead_time * ts))
-    ti = min(loop.time_constant, 4 * (tc + loop.dead_time * ts))
+    if integrating:
+        slope = loop.gain / loop.time_constant
+        kc = 1.0 / (slope * (tc + loop.dead_time * ts))
+        ti = 4 * (tc + loop.dead_time * ts)
+        balance = 40.0
+    else:
+        kc = loop.time_constant / (loop.gain * (tc + loop.dead_time * ts))
+        ti = min(loop.time_constant, 4 * (tc + loop.dead_time * ts))
+        balance = 40.0 / loop.gain
     a = np.exp(-ts / loop.time_constant)
-    valve = RevisedValve(40.0 / loop.gain, loop.fs, loop.fd)
+    valve = RevisedValve(balance, loop.fs, loop.fd)
     pv = 40.0
     mv_history = [valve.x] * (loop.dead_time + 1)
-    integral = 40.0 / loop.gain
+    integral = balance
     load = 0.0
     ops, pvs = [], []
     for k in range(samples):
         sp = 40.0 if k < 100 else 50.0
-        error = sp - pv
+        measured = pv + (rng.normal(0.0, measurement_sd) if measurement_sd else 0.0)
+        error = sp - measured
         op = kc * error + integral
         if 0.0 < op < 100.0:  # anti-windup: integrate only while OP is not saturated
             integral += kc * ts / ti * error
         op = min(max(op, 0.0), 100.0)
         mv = valve.sample(op)
         ops.append(op)
-        pvs.append(pv)
+        pvs.append(measured)
         mv_history.append(mv)
         load = 0.95 * load + rng.normal(0.0, loop.load_sd)
-        pv = a * pv + loop.gain * (1 - a) * mv_history[-1 - loop.dead_time] + load
+        moved = mv_history[-1 - loop.dead_time]
+        if integrating:
+            pv = pv + slope * ts * (moved - balance) + load
+        else:
+            pv = a * pv + loop.gain * (1 - a) * moved + load
     return np.array(ops), np.array(pvs)
 
 

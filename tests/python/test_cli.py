@@ -97,3 +97,19 @@ def test_fit_a_closed_loop_from_op_and_pv(tmp_path):
     found = re.search(r"S = ([\d.]+) %, J = ([\d.]+) %", result.stdout)
     assert found and abs(float(found[1]) - loop.s) / loop.s < 0.1, result.stdout
     assert "dead time" in result.stdout and path.with_suffix(".loss.png").exists()
+    assert "noise: moving-average term" in result.stdout
+
+
+def test_fit_an_integrating_loop_when_told_so(tmp_path):
+    rng = np.random.default_rng(5)
+    loop = loops.draw(rng)
+    op, pv = loops.simulate(loop, rng, integrating=True)
+    path = tmp_path / "level.csv"
+    pd.DataFrame({"OP": op, "PV": pv}).to_csv(path, index=False)
+    result = run("fit", path, "--op", "OP", "--pv", "PV", "--ts", "1", "--process",
+                 "integrating", "--plot", tmp_path / "map.png")
+    assert result.returncode == 0, result.stderr
+    found = re.search(r"process: integrating, ([\d.]+) PV/s per % of MV", result.stdout)
+    assert found and abs(float(found[1]) - loop.gain / loop.time_constant) < 0.02, result.stdout
+    found = re.search(r"S = ([\d.]+) %", result.stdout)
+    assert abs(float(found[1]) - loop.s) / loop.s < 0.05, result.stdout

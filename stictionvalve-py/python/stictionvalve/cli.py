@@ -2,8 +2,10 @@
 labelled dataset of sticky closed loops, `detect` tells whether a plant record's valve sticks
 (`stictionvalve.detection.command`).
 
-`stictionvalve fit FILE --op OP (--mv MV | --pv PV [--ts TS]) [--model M] [--plot PNG]`:
-fs and fd from an OP-MV record, or S, J and the process from a closed-loop OP-PV record, in a
+`stictionvalve fit FILE --op OP (--mv MV | --pv PV [--ts TS] [--process P] [--gain-sign 1|-1])
+[--model M] [--plot PNG]`:
+fs and fd from an OP-MV record, or S, J, the process and its noise from a closed-loop OP-PV
+record, in a
 CSV or Parquet file (pandas reads either), printed with the loss, and the loss over S and J
 drawn as a contour map. With `--mv` and `--model all` every model is fitted and the ones the
 record cannot tell apart are named. Exit status 2 with a message for a record that cannot tell
@@ -94,6 +96,7 @@ def _sample_period(args, table):
 
 def fit_command(args):
     from . import MODELS, compare_models, fit_loop, fit_valve
+    from .loop import DETERMINED_WITHIN
     from .table import read_table
 
     table = read_table(args.file)
@@ -104,14 +107,22 @@ def fit_command(args):
         ts = _sample_period(args, table) * args.every
         op, pv = _thinned(args, *read_record(table, args.file, args.op, args.pv))
         model = args.model
-        fit = fit_loop(op, pv, ts, model=model)
+        fit = fit_loop(op, pv, ts, model=model, process=args.process,
+                       gain_sign=args.gain_sign)
         print(f"{model}: S = {fit.S:.4f} %, J = {fit.J:.4f} % (fs = {fit.fs:.4f} %, fd = "
               f"{fit.fd:.4f} %), loss = {fit.loss:.6g} (a linear valve: {fit.linear_loss:.6g})")
-        gain = fit.b / (1 - fit.a) if fit.a != 1 else float("inf")
-        print(f"process: gain {gain:.4g} PV/%, time constant "
-              f"{fit.time_constant_samples * ts:.4g} s, dead time {fit.delay * ts:g} s")
+        if fit.process == "integrating":
+            print(f"process: integrating, {fit.b / ts:.4g} PV/s per % of MV, dead time "
+                  f"{fit.delay * ts:g} s")
+        else:
+            print(f"process: gain {fit.gain:.4g} PV/%, time constant "
+                  f"{fit.time_constant_samples * ts:.4g} s, dead time {fit.delay * ts:g} s")
+        print(f"noise: moving-average term {fit.c:.2f} (0: a load, towards -1: measurement noise)")
         if not fit.oscillates:
             print("the loop shows no clear stick-slip: S and J are not well determined")
+        elif not fit.determined:
+            print(f"S is not pinned down: moved {100 * DETERMINED_WITHIN:g} % either way, it "
+                  "fits about as well")
         draw_map(fit, args.plot or Path(args.file).with_suffix(".loss.png"))
         return
     op, mv = _thinned(args, *read_record(table, args.file, args.op, args.mv))
@@ -198,6 +209,11 @@ def parser():
     fit.add_argument("--every", type=int, default=1,
                      help="keep one sample in N (a long record fits N times faster)")
     fit.add_argument("--model", default="revised", choices=[*MODELS, "all"])
+    fit.add_argument("--process", choices=["self-regulating", "integrating"],
+                     help="with --pv: the process type (default: the better fit of the two)")
+    fit.add_argument("--gain-sign", type=int, choices=[1, -1],
+                     help="with --pv: 1 when opening the valve raises PV, -1 when it lowers it "
+                          "(default: read from the record)")
     fit.add_argument("--plot", help="the contour map's PNG (default: FILE.loss.png)")
     sweep = commands.add_parser(
         "sweep", help="a labelled dataset of sticky closed loops (Parquet, on Dask)",

@@ -1,18 +1,35 @@
-"""S and J from a closed-loop OP-PV record without MV: a Hammerstein fit. The valve model maps
-OP to MV for a trial (S, J); a first-order-plus-dead-time process in discrete form is fitted by
-linear least squares for each dead time d, in differences,
-PV[k + 1] - PV[k] = a (PV[k] - PV[k - 1]) + b (MV[k - d] - MV[k - d - 1]), so that an offset
-and a slowly drifting load (the usual disturbance of a flow or level loop) do not bias it:
-fitted on levels, the drift's colour let a wrong J fit as well as the right one (J off by a
-median 51 % on the study's loops, 2 % in differences). The loss of (S, J) is the smallest
-residual over d. The outer search is a grid over S and J (J >= 0, S >= 0), then finer grids
-around the best points.
+"""S and J from a closed-loop OP-PV record without MV: a Hammerstein prediction-error fit.
 
-What it cannot see: a loop that does not oscillate (J below the load noise) holds no
-stick-slip pattern, so S and J are not in the record; the fit then reports a loss no better
-than a linear valve's, and `oscillates` tells the two apart."""
+The valve model maps OP to MV for a trial (S, J); the process and its noise are a Box-Jenkins
+model fitted for each trial (Ljung, System Identification, 2nd ed., 1999, section 4.2):
+
+    PV[k] = b / (1 - a q^-1) MV[k - 1 - d] + (1 + c q^-1) / (1 - q^-1) e[k]
+
+The process is physical by construction: the pole a on a grid of time constants in [0, 1) for
+a self-regulating process, a = 1 for an integrating one (`process`; None takes the better of
+the two), a dead time d >= 0 samples, and the gain's sign fixed for the whole search (by the
+controller's action in the record, `controller_gain_sign`, or given: `gain_sign`). The noise
+model is integrated: an offset and a slowly drifting load (the usual disturbance of a flow or
+level loop) cannot bias the fit; its moving-average term c, searched from 0 (a load entering
+as an equation error, a random walk in PV) towards -1 (white measurement noise on PV), lets
+measurement noise be what it is. For each (a, c) the prediction error H^-1 (PV - G MV) is
+linear in b, so b is least squares; the loss is the mean squared prediction error. S and J are
+searched within OP's range (a larger S never breaks away in this record): a grid over S and J
+(both >= 0), then finer grids around the best points.
+
+Two things made the difference, measured on 24 loops of the sweep's distribution (revised
+valve, first-order process, load and white measurement noise; python/fit_report.py): the
+regressor holds MV up to k - 1 only (MV[k] already answers PV[k] through the controller, so a
+regressor holding it fits the feedback), and the noise model (the equation error in
+differences before issue 22 took the measurement noise for the process: the pole came out
+below 0 in 11 of 24 loops and J a median 86 % low on the oscillating ones; now 0 and 4 %).
+
+What it cannot see: a loop that does not oscillate (J below the load noise) holds no stick-slip
+pattern, so S and J are not in the record; the fit then reports a loss no better than a linear
+valve's (`oscillates` False), and `determined` says whether the record pins S down."""
 
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 
@@ -20,9 +37,28 @@ from .extras import require
 
 require("fit", "stictionvalve.fit_loop", ("scipy",))
 
+from scipy.signal import lfilter  # noqa: E402
+
 from . import search
 from ._native import simulate as _simulate
 from .fit import MIN_SAMPLES, FrictionBands
+
+PROCESSES = ("self-regulating", "integrating")
+# The self-regulating process's time constants searched, in samples (a factor 2.4 apart).
+TIME_CONSTANTS = tuple(float(tau) for tau in np.geomspace(0.5, 512.0, 9))
+# The noise model's moving-average terms searched: 0 a load entering as an equation error (a
+# random walk in PV), towards -1 white measurement noise on PV.
+MA_TERMS = (0.0, -0.5, -0.8, -0.95)
+# The two noise models, H: "through the process", (1 + c q^-1) / ((1 - a q^-1) (1 - q^-1)), a
+# load entering at the valve or inside the process (an ARMAX model in differences); and
+# "integrated", (1 + c q^-1) / (1 - q^-1), a load at PV or white measurement noise (c near -1).
+NOISE_MODELS = ("through the process", "integrated")
+# The 99.9 % point of a chi-square with two degrees of freedom (S and J): `oscillates`.
+LIKELIHOOD_RATIO = 13.8
+J_SCAN = 61  # points of the final scan of J at the S found
+# `determined`: S moved this far (relative) either way, J chosen anew, must fit worse than the
+# noise allows.
+DETERMINED_WITHIN = 0.25
 
 
 @dataclass
@@ -30,63 +66,196 @@ class LoopFit(FrictionBands):
     fs: float
     fd: float
     # The process: PV[k + 1] = a PV[k] + b MV[k - delay] (+ an offset the fit does not need),
-    # MV in %, PV in the record's units; the gain is b / (1 - a).
+    # MV in %, PV in the record's units; the gain is b / (1 - a) (a = 1: integrating, b per
+    # sample).
     a: float
     b: float
     delay: int
-    loss: float
-    linear_loss: float
+    loss: float  # mean squared one-step prediction error of dPV
+    linear_loss: float  # the same with a linear valve (MV = OP)
     s_grid: np.ndarray = field(repr=False)
     j_grid: np.ndarray = field(repr=False)
     loss_grid: np.ndarray = field(repr=False)
+    c: float = 0.0  # the noise model's moving-average term
+    noise: str = "through the process"  # which of NOISE_MODELS fitted best
+    process: str = "self-regulating"
+    # Whether S moved by DETERMINED_WITHIN either way (J chosen anew) fits worse than the noise
+    # allows (a loss above loss (1 + 6 / n): the 95 % level of a chi-square with two
+    # parameters).
+    determined: bool = False
 
     @property
     def time_constant_samples(self):
         return -1.0 / np.log(self.a) if 0 < self.a < 1 else np.inf
 
     @property
+    def gain(self):
+        """PV units per % of MV (per sample for an integrating process)."""
+        return self.b / (1 - self.a) if self.a < 1 else self.b
+
+    samples: int = 0  # the prediction errors the losses average
+
+    @property
     def oscillates(self):
-        """Whether stiction explains PV clearly better than a linear valve (MV = OP)."""
-        return self.loss < 0.8 * self.linear_loss
+        """Whether stiction explains PV better than a linear valve (MV = OP) beyond chance: a
+        likelihood-ratio test of the two more parameters at the 0.1 % level,
+        n ln(linear_loss / loss) > LIKELIHOOD_RATIO. Measured on plain-Python loops: a linear
+        valve's record gives 0 to 9, a sticky valve's that cycles 9 to 6,600."""
+        if not (self.loss > 0 and self.samples > 0):
+            return self.loss < self.linear_loss
+        return self.samples * math.log(self.linear_loss / self.loss) > LIKELIHOOD_RATIO
 
 
-def _process_fit(mv, pv, max_delay):
-    """(residual, a, b, d) of the best dead time, fitted in differences."""
-    best = None
-    d_pv, d_mv = np.diff(pv), np.diff(mv)
-    y = d_pv[max_delay + 1:]
-    for d in range(max_delay + 1):
-        x = np.column_stack((d_pv[max_delay:-1], d_mv[max_delay - d:len(d_mv) - 1 - d]))
-        coef, *_ = np.linalg.lstsq(x, y, rcond=None)
-        residual = float(np.mean((x @ coef - y) ** 2))
-        if best is None or residual < best[0]:
-            best = (residual, *coef, d)
-    return best
+@dataclass(frozen=True)
+class _Process:
+    loss: float
+    a: float
+    b: float
+    c: float
+    delay: int
+    noise: str  # NOISE_MODELS
 
 
-def _loss(op, pv, s, j, max_delay, model):
-    mv, _ = _simulate(op, (s + j) / 2, (s - j) / 2, model, 1.0)
-    return _process_fit(mv, pv, max_delay)
+def _whiten(c, signal):
+    """H^-1's common part: (1 - q^-1) / (1 + c q^-1)."""
+    return lfilter([1.0, -1.0], [1.0, c], signal)
 
 
-def fit_loop(op, pv, ts, model="revised", max_delay_seconds=None, grid=25, zooms=5):
-    """S, J and the FOPDT process of a closed loop from OP and PV sampled every `ts` s."""
+class _ProcessFit:
+    """The best physical process and noise model for each MV: `fit(mv)`, searched over the
+    poles (or the integrator), the noise models and their moving-average terms and the dead
+    times, the gain by least squares for each (its sign held to `gain_sign`)."""
+
+    def __init__(self, pv, max_delay, process, gain_sign):
+        self.max_delay = max_delay
+        poles = [math.exp(-1.0 / tau) for tau in TIME_CONSTANTS]
+        self.poles = {"self-regulating": poles, "integrating": [1.0], None: [*poles, 1.0]}[process]
+        self.gain_sign = gain_sign
+        pv = np.asarray(pv, dtype=float)
+        skip = max_delay + 2
+        # H^-1 PV of each model: the regressand of every trial MV.
+        self.integrated_pv = {c: _whiten(c, pv)[skip:] for c in MA_TERMS}
+        self.through_process_pv = {(pole, c): _whiten(c, lfilter([1.0, -pole], [1.0], pv))[skip:]
+                                   for pole in self.poles for c in MA_TERMS}
+
+    def fit(self, mv):
+        mv = mv - mv[0]
+        best = None
+        for c in MA_TERMS:
+            # Through the process: H^-1 G MV = b q^(-1-d) (1 - q^-1) / (1 + c q^-1) MV.
+            regressor = _whiten(c, mv)
+            for pole in self.poles:
+                found = self._best_delay(regressor, self.through_process_pv[pole, c])
+                if best is None or found[0] < best.loss:
+                    best = _Process(found[0], pole, found[1], c, found[2], "through the process")
+        for pole in self.poles:
+            filtered = lfilter([1.0], [1.0, -pole], mv)
+            for c in MA_TERMS:
+                found = self._best_delay(_whiten(c, filtered), self.integrated_pv[c])
+                if found[0] < best.loss:
+                    best = _Process(found[0], pole, found[1], c, found[2], "integrated")
+        return best
+
+    def _best_delay(self, regressor, y):
+        """(loss, b, d) of y = b regressor[k - 1 - d] by least squares, the best d: PV[k]
+        answers MV up to k - 1 - d (MV[k] itself already answers PV[k] through the
+        controller, so a regressor holding it would fit the feedback, not the process)."""
+        n, m = len(regressor), self.max_delay
+        skip = m + 2
+        # The products with y of every shift by one correlation, their squares by one cumsum.
+        xy = np.correlate(regressor[skip - 1 - m:n - 1], y, "valid")[::-1]
+        squares = np.concatenate(([0.0], np.cumsum(regressor * regressor)))
+        first = skip - 1 - np.arange(m + 1)
+        xx = squares[first + len(y)] - squares[first]
+        b = np.where(xx > 0, xy / np.where(xx > 0, xx, 1.0), 0.0)
+        if self.gain_sign:
+            b = np.where(np.sign(b) == np.sign(self.gain_sign), b, 0.0)
+        losses = (y @ y - 2 * b * xy + b * b * xx) / len(y)
+        d = int(np.argmin(losses))
+        return float(losses[d]), float(b[d]), d
+
+
+def controller_gain_sign(op, pv):
+    """The process gain's sign as the controller's own action shows it: feedback moves OP
+    against PV within a sample when the gain is positive (a reverse-acting controller), with PV
+    when it is negative. A fit of PV on past OP cannot tell it: in a closed loop past OP also
+    answers past PV. Measured: right on 90 of 90 plain-Python loops (self-regulating,
+    integrating, with and without measurement noise) and 59 of 60 of the sweep's loops (the
+    other: a correlation of 0.03)."""
+    d_op, d_pv = np.diff(op), np.diff(pv)
+    moving = np.std(d_op) * np.std(d_pv)
+    correlation = float(np.mean((d_op - d_op.mean()) * (d_pv - d_pv.mean()))) / moving \
+        if moving > 0 else 0.0
+    return -1.0 if correlation > 0 else 1.0
+
+
+def _checked_process(process):
+    if process not in (None, *PROCESSES):
+        raise ValueError(f"process = {process!r} must be one of {', '.join(PROCESSES)} or None")
+    return process
+
+
+def fit_loop(op, pv, ts, model="revised", max_delay_seconds=None, grid=25, zooms=5, *,
+             process=None, gain_sign=None):
+    """S, J and the process of a closed loop from OP and PV sampled every `ts` s. `process`:
+    "self-regulating", "integrating" or None (the better fit of the two); `gain_sign`: +1 when
+    opening the valve raises PV, -1 when it lowers it, None to take it from the record."""
     if not (np.isfinite(ts) and ts > 0):
         raise ValueError(f"ts = {ts} must be a finite number > 0")
+    _checked_process(process)
     op, pv = search.checked_record(op, pv, "pv", 10 * MIN_SAMPLES)
     max_delay = int(round((max_delay_seconds or 20 * ts) / ts))
     max_delay = max(1, min(max_delay, len(op) // 10))
+    if gain_sign is None:
+        gain_sign = controller_gain_sign(op, pv)
+    processes = _ProcessFit(pv, max_delay, process, gain_sign)
     span = float(np.ptp(op))
 
+    def fitted(s, j):
+        mv, _ = _simulate(op, (s + j) / 2, (s - j) / 2, model, 1.0)
+        return processes.fit(mv)
+
     def loss(s, j):
-        return _loss(op, pv, s, j, max_delay, model)[0]
+        return fitted(s, j).loss
 
     values = search.axis(span, grid)
     losses = search.grid(loss, values, values)
-    found = [search.zoom(loss, start, step, zooms, points=9, half_width=2.0)[0]
+    found = [search.zoom(loss, start, step, zooms, points=7, half_width=2.0)[0]
              for start, step in search.grid_starts(losses, values, 4, span)]
-    s, j, _ = min(found, key=lambda point: point[2])
-    residual, a, b, d = _loss(op, pv, s, j, max_delay, model)
-    linear = _process_fit(op, pv, max_delay)[0]
-    return LoopFit(fs=(s + j) / 2, fd=(s - j) / 2, a=a, b=b, delay=d, loss=residual,
-                   linear_loss=linear, s_grid=values, j_grid=values, loss_grid=losses)
+    best_point = min(found, key=lambda point: point[2])
+    # S is pinned by the slips' timing, J can sit in a needle that the grids step over (a slip
+    # jump a little off mistimes the next slip): scan J finely at the S found, then refine.
+    s = best_point[0]
+    j_values = np.linspace(0.0, max(1.5 * s, 1.2 * best_point[1]), J_SCAN)
+    scanned = [loss(s, j) for j in j_values]
+    if min(scanned) < best_point[2]:
+        at = int(np.argmin(scanned))
+        start = (s, j_values[at], scanned[at])
+        best_point = search.zoom(loss, start, j_values[1], zooms, points=7, half_width=2.0)[0]
+    s, j, _ = best_point
+    best = fitted(s, j)
+    linear = processes.fit(op).loss
+    fit = LoopFit(fs=(s + j) / 2, fd=(s - j) / 2, a=best.a, b=best.b, delay=best.delay,
+                   loss=best.loss, linear_loss=linear, s_grid=values, j_grid=values,
+                   loss_grid=losses, c=best.c, noise=best.noise,
+                  samples=len(op) - max_delay - 2,
+                  process="integrating" if best.a >= 1.0 else "self-regulating")
+    # A loop that stiction does not explain clearly better than a linear valve has no S to pin
+    # down, however the loss bends near its minimum.
+    fit.determined = fit.oscillates and _determined(loss, s, j, best.loss, len(op), span)
+    return fit
+
+
+def _determined(loss, s, j, best, n, span):
+    """Whether S moved by DETERMINED_WITHIN either way, with the best J for it, fits worse than
+    the noise allows. A record with one or two slips lets S and J trade along a valley, and a
+    loop that does not cycle has a flat loss: both fail this."""
+    threshold = best * (1 + 6 / n)
+    for shifted in (s * (1 - DETERMINED_WITHIN), s * (1 + DETERMINED_WITHIN)):
+        if shifted > span:
+            return False
+        js = np.clip(j * shifted / max(s, 1e-12) + np.linspace(-0.5, 0.5, 21) * shifted, 0.0,
+                     None)
+        if min(loss(shifted, trial) for trial in js) <= threshold:
+            return False
+    return s > 0

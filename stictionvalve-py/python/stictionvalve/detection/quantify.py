@@ -3,7 +3,7 @@
 The apparent stiction of Choudhury et al. (2006), the width along OP of the ellipse fitted to
 PV against OP, both band-passed around the cycle (`bicoherence.apparent_stiction`), sets where
 S is looked for: 0.5-2 times it. Within that, S and J are the least loss of a Hammerstein fit on
-a grid (J over 0-1.5 S): (the revised model, `simulate`) maps OP to MV for a trial J (S held); the process
+a grid (J over 0-1.5 S): the revised model (`simulate`) maps OP to MV for a trial (S, J); the process
 is fitted to PV as a simulation from MV, not as a one-step prediction, so measurement noise
 does not enter the regressors: for each pole a = exp(-1 / tau) on a grid of time constants (or
 a = 1, integrating) and each dead time d, x = MV filtered by 1 / (1 - a q^-1) and delayed by d,
@@ -11,13 +11,18 @@ and PV = K x + c by least squares. The process is physical by construction (a st
 (0, 1) or the integrator, a dead time >= 0, the gain's sign as the record gives it). The loss
 is the least mean squared residual over poles and dead times.
 
-Measured on the detector benchmark's sticky records that cycle (`python/bench/`), S came back
-with a median relative error of about 0.4 and J of about 0.45: better than the two-dimensional
-Hammerstein fits tried (`fit_loop` in differences: S 0.42, J 0.91; output error over S and J:
-S 0.83, J 0.45; with an AR(1) noise model, worse still: the noise model absorbs the valve's
-error), and short of the issue's targets (0.10, 0.25). The models of the benchmark's valves
-differ (five published models, sampled at 1 s while the record is read at 1-60 s), which no
-one model fitted at the record's rate follows.
+Measured on the detector benchmark's 13 sticky records called sticky
+(`python/bench/detect_benchmark.py`, seed 2026): S comes back with a median relative error of
+0.21 and J of 0.30 (0.54 before the regressor was made causal: with MV[k] in it, PV[k] was
+partly fitted by the controller's answer to it). Tried and worse here: fit_loop's
+prediction-error fit with its two noise models (S 0.14, J 0.65: on these short, slowly sampled
+records the noise model absorbs slip jumps that a valve at the record's rate mistimes, and J
+collapses to 0 on four of the 13), two-dimensional Hammerstein fits over S and J (S 0.42-0.83,
+J 0.45-0.91). Short of the issue's targets (0.10, 0.25): the benchmark's valves follow five
+published models sampled at 1 s while the record is read at 1-60 s, and at 5-10 s a valve
+simulated on the record's OP misses the slips that OP's noise between two samples set off, so
+the fit prefers a smaller S (record 217: S 1.83, the true valve on the recorded OP never slips
+where the real one did).
 """
 
 import math
@@ -65,7 +70,9 @@ class ProcessFit:
         best = math.inf
         for pole in self.poles:
             base = _regressor(mv, pole)
-            rows = np.array([base[skip - d:n - d] for d in range(self.max_delay + 1)])
+            # PV[k] answers MV up to k - 1 - d (MV[k] already answers PV[k] through the
+            # controller: a regressor holding it fits the feedback).
+            rows = np.array([base[skip - 1 - d:n - 1 - d] for d in range(self.max_delay + 1)])
             best = min(best, float(np.min(output_error_losses(rows, y))))
         return best
 

@@ -124,55 +124,55 @@ def _whiten(c, signal):
 class _ProcessFit:
     """The best physical process and noise model for each MV: `fit(mv)`, searched over the
     poles (or the integrator), the noise models and their moving-average terms and the dead
-    times, the gain by least squares for each (its sign held to `gain_sign`)."""
+    times, the gain by least squares for each (its sign held to `gain_sign`). All candidates are
+    fitted at once, as rows of one array: the record is short, so numpy's cost a call, not a
+    sample, is what counts."""
 
     def __init__(self, pv, max_delay, process, gain_sign):
         self.max_delay = max_delay
         poles = [math.exp(-1.0 / tau) for tau in TIME_CONSTANTS]
-        self.poles = {"self-regulating": poles, "integrating": [1.0], None: [*poles, 1.0]}[process]
+        self.poles = poles = {"self-regulating": poles, "integrating": [1.0],
+                              None: [*poles, 1.0]}[process]
         self.gain_sign = gain_sign
         pv = np.asarray(pv, dtype=float)
         skip = max_delay + 2
-        # H^-1 PV of each model: the regressand of every trial MV.
-        self.integrated_pv = {c: _whiten(c, pv)[skip:] for c in MA_TERMS}
-        self.through_process_pv = {(pole, c): _whiten(c, lfilter([1.0, -pole], [1.0], pv))[skip:]
-                                   for pole in self.poles for c in MA_TERMS}
+        # (noise model, pole, c) of each row, and H^-1 PV, the regressand of every trial MV.
+        self.candidates = ([(NOISE_MODELS[0], pole, c) for c in MA_TERMS for pole in poles]
+                           + [(NOISE_MODELS[1], pole, c) for pole in poles for c in MA_TERMS])
+        self.targets = np.array([
+            _whiten(c, lfilter([1.0, -pole], [1.0], pv) if noise == NOISE_MODELS[0] else pv)
+            [skip:] for noise, pole, c in self.candidates])
+        self.target_squares = np.einsum("ij,ij->i", self.targets, self.targets)
+
+    def _regressors(self, mv):
+        """H^-1 G MV / b of each candidate: through the process (1 - q^-1) / (1 + c q^-1) MV,
+        integrated the same filtered by 1 / (1 - a q^-1) (the filters commute)."""
+        whitened = np.array([_whiten(c, mv) for c in MA_TERMS])
+        integrated = {pole: lfilter([1.0], [1.0, -pole], whitened, axis=1)
+                      for pole in self.poles}
+        column = {c: i for i, c in enumerate(MA_TERMS)}
+        return np.array([whitened[column[c]] if noise == NOISE_MODELS[0] else
+                         integrated[pole][column[c]] for noise, pole, c in self.candidates])
 
     def fit(self, mv):
-        mv = mv - mv[0]
-        best = None
-        for c in MA_TERMS:
-            # Through the process: H^-1 G MV = b q^(-1-d) (1 - q^-1) / (1 + c q^-1) MV.
-            regressor = _whiten(c, mv)
-            for pole in self.poles:
-                found = self._best_delay(regressor, self.through_process_pv[pole, c])
-                if best is None or found[0] < best.loss:
-                    best = _Process(found[0], pole, found[1], c, found[2], "through the process")
-        for pole in self.poles:
-            filtered = lfilter([1.0], [1.0, -pole], mv)
-            for c in MA_TERMS:
-                found = self._best_delay(_whiten(c, filtered), self.integrated_pv[c])
-                if found[0] < best.loss:
-                    best = _Process(found[0], pole, found[1], c, found[2], "integrated")
-        return best
-
-    def _best_delay(self, regressor, y):
-        """(loss, b, d) of y = b regressor[k - 1 - d] by least squares, the best d: PV[k]
-        answers MV up to k - 1 - d (MV[k] itself already answers PV[k] through the
-        controller, so a regressor holding it would fit the feedback, not the process)."""
-        n, m = len(regressor), self.max_delay
-        skip = m + 2
-        # The products with y of every shift by one correlation, their squares by one cumsum.
-        xy = np.correlate(regressor[skip - 1 - m:n - 1], y, "valid")[::-1]
-        squares = np.concatenate(([0.0], np.cumsum(regressor * regressor)))
-        first = skip - 1 - np.arange(m + 1)
-        xx = squares[first + len(y)] - squares[first]
+        """PV[k] answers MV up to k - 1 - d: MV[k] itself already answers PV[k] through the
+        controller, so a regressor holding it would fit the feedback, not the process."""
+        regressors = self._regressors(mv - mv[0])
+        y, skip = self.targets, self.max_delay + 2
+        length = y.shape[1]
+        first = skip - 1 - np.arange(self.max_delay + 1)  # of the regressor, for each d
+        xy = np.stack([np.einsum("ij,ij->i", regressors[:, f:f + length], y) for f in first],
+                      axis=1)
+        squares = np.concatenate((np.zeros((len(y), 1)),
+                                  np.cumsum(regressors * regressors, axis=1)), axis=1)
+        xx = squares[:, first + length] - squares[:, first]
         b = np.where(xx > 0, xy / np.where(xx > 0, xx, 1.0), 0.0)
         if self.gain_sign:
             b = np.where(np.sign(b) == np.sign(self.gain_sign), b, 0.0)
-        losses = (y @ y - 2 * b * xy + b * b * xx) / len(y)
-        d = int(np.argmin(losses))
-        return float(losses[d]), float(b[d]), d
+        losses = (self.target_squares[:, None] - 2 * b * xy + b * b * xx) / length
+        row, d = np.unravel_index(int(np.argmin(losses)), losses.shape)
+        noise, pole, c = self.candidates[row]
+        return _Process(float(losses[row, d]), pole, float(b[row, d]), c, int(d), noise)
 
 
 def controller_gain_sign(op, pv):

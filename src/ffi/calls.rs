@@ -72,3 +72,33 @@ impl Function {
         self.allowed & bit(mode) != 0
     }
 }
+
+/// Asserts that each row of `table` allows exactly the states its entry in `listed` names, one
+/// letter a state (I Instantiated, N InitializationMode, S StepComplete or Step Mode, E
+/// EventMode, C ContinuousTimeMode, T Terminated, R Error; F, Fatal, is in no list), and that
+/// `listed` names every row of the table once: both versions' tables are read so against their
+/// standard's, apart from the tables' short forms (RUNNING, ALIVE, READABLE...).
+#[cfg(test)]
+pub fn assert_rows_allow_exactly(listed: &[(&Function, &str)], table: &[&Function]) {
+    let letter = |mode: Mode| match mode {
+        Mode::Instantiated => 'I',
+        Mode::InitializationMode => 'N',
+        Mode::StepComplete => 'S',
+        Mode::EventMode => 'E',
+        Mode::ContinuousTimeMode => 'C',
+        Mode::Terminated => 'T',
+        Mode::Error => 'R',
+        Mode::Fatal => 'F',
+    };
+    for (row, states) in listed {
+        for mode in Mode::ALL {
+            let expected = states.contains(letter(mode));
+            assert_eq!(row.allows(mode), expected, "{} in {mode}", row.name);
+        }
+    }
+    let mut listed_names: Vec<&str> = listed.iter().map(|(row, _)| row.name).collect();
+    let mut table_names: Vec<&str> = table.iter().map(|row| row.name).collect();
+    listed_names.sort_unstable();
+    table_names.sort_unstable();
+    assert_eq!(listed_names, table_names, "the listed rows are the table's");
+}

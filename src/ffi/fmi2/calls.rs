@@ -186,13 +186,6 @@ mod tests {
     }
 
     #[test]
-    fn fatal_allows_nothing() {
-        for function in TABLE {
-            assert!(!function.allows(Fatal), "{}", function.name);
-        }
-    }
-
-    #[test]
     fn error_allows_diagnosis_and_recovery_only() {
         for f in [
             &GET_REAL,
@@ -211,30 +204,6 @@ mod tests {
             &NEW_DISCRETE_STATES,
         ] {
             assert!(!f.allows(Error), "{}", f.name);
-        }
-    }
-
-    /// The getters against FMI 2.0's list (section 3.2.3: initialisation, between steps and
-    /// events, terminated, error), written out apart from the table's short forms.
-    #[test]
-    fn values_may_be_read_in_exactly_the_listed_states() {
-        let listed = [
-            InitializationMode,
-            StepComplete,
-            EventMode,
-            ContinuousTimeMode,
-            Terminated,
-            Error,
-        ];
-        for f in [&GET_REAL, &GET_INTEGER, &GET_BOOLEAN, &GET_STRING] {
-            for mode in Mode::ALL {
-                assert_eq!(
-                    f.allows(mode),
-                    listed.contains(&mode),
-                    "{} in {mode}",
-                    f.name
-                );
-            }
         }
     }
 
@@ -276,9 +245,8 @@ mod tests {
         ));
     }
 
-    /// Every row against the states written out one by one, apart from the table's short
-    /// forms (RUNNING, ALIVE, READABLE...): I Instantiated, N InitializationMode,
-    /// S StepComplete, E EventMode, C ContinuousTimeMode, T Terminated, R Error.
+    /// Every row against its states written out one by one (the letters of
+    /// `assert_rows_allow_exactly`; the getters' NSECTR is section 3.2.3's list).
     #[test]
     fn every_row_allows_exactly_its_listed_states() {
         let rows: [(&Function, &str); 41] = [
@@ -324,26 +292,6 @@ mod tests {
             (&GET_CONTINUOUS_STATES, "NECTR"),
             (&GET_NOMINALS_OF_CONTINUOUS_STATES, "IECTR"),
         ];
-        let letter = |mode: Mode| match mode {
-            Instantiated => 'I',
-            InitializationMode => 'N',
-            StepComplete => 'S',
-            EventMode => 'E',
-            ContinuousTimeMode => 'C',
-            Terminated => 'T',
-            Error => 'R',
-            Fatal => 'F',
-        };
-        for (row, listed) in rows {
-            for mode in Mode::ALL {
-                let expected = listed.contains(letter(mode));
-                assert_eq!(row.allows(mode), expected, "{} in {mode}", row.name);
-            }
-        }
-        assert_eq!(
-            rows.len(),
-            TABLE.len(),
-            "a row of the table is not listed here"
-        );
+        crate::ffi::calls::assert_rows_allow_exactly(&rows, &TABLE);
     }
 }

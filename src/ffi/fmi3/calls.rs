@@ -174,13 +174,6 @@ mod tests {
         }
     }
 
-    #[test]
-    fn fatal_allows_nothing() {
-        for f in TABLE {
-            assert!(!f.allows(Fatal), "{}", f.name);
-        }
-    }
-
     /// Where FMI 3.0's text and FMI 2.0's differ, and where they agree.
     #[test]
     fn fmi3_states_and_rows_against_fmi2() {
@@ -214,9 +207,8 @@ mod tests {
         }
     }
 
-    /// Every row against its states written out one by one, in FMI 3.0's names:
-    /// I Instantiated, N InitializationMode, S StepMode, E EventMode, C ContinuousTimeMode,
-    /// T Terminated, R Error (this FMU's own).
+    /// Every row against its states written out one by one (the letters of
+    /// `assert_rows_allow_exactly`; S is Step Mode, R this FMU's own Error state).
     #[test]
     fn every_row_allows_exactly_its_listed_states() {
         let rows: [(&Function, &str); 29] = [
@@ -250,26 +242,6 @@ mod tests {
             (&GET_CONTINUOUS_STATES, "NECTR"),
             (&GET_NOMINALS_OF_CONTINUOUS_STATES, "IECTR"),
         ];
-        let letter = |mode: Mode| match mode {
-            Instantiated => 'I',
-            InitializationMode => 'N',
-            StepComplete => 'S',
-            EventMode => 'E',
-            ContinuousTimeMode => 'C',
-            Terminated => 'T',
-            Error => 'R',
-            Fatal => 'F',
-        };
-        for (row, listed) in rows {
-            for mode in Mode::ALL {
-                let expected = listed.contains(letter(mode));
-                assert_eq!(row.allows(mode), expected, "{} in {mode}", row.name);
-            }
-        }
-        assert_eq!(
-            rows.len(),
-            TABLE.len(),
-            "a row of the table is not listed here"
-        );
+        crate::ffi::calls::assert_rows_allow_exactly(&rows, &TABLE);
     }
 }

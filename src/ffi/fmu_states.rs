@@ -30,6 +30,22 @@ fn state_slot<'a>(
     }
 }
 
+/// `guard` for the functions that take the address of the master's variable: `body` runs with
+/// that variable once `state_slot` has accepted it.
+fn guard_slot(
+    c: fmi2Component,
+    function: &'static Function,
+    state: *mut fmi2FMUstate,
+    body: impl FnOnce(&mut Component, &mut fmi2FMUstate) -> fmi2Status,
+) -> fmi2Status {
+    guard(c, function, |component| {
+        match state_slot(component, state) {
+            Ok(slot) => body(component, slot),
+            Err(refused) => refused,
+        }
+    })
+}
+
 /// Stores `state` into the master's variable: a new state for NULL, else the live state there.
 fn store_state(component: &mut Component, slot: &mut fmi2FMUstate, state: State) -> fmi2Status {
     if slot.is_null() {
@@ -47,11 +63,7 @@ pub unsafe fn get(
     function: &'static Function,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, function, |component| {
-        let slot = match state_slot(component, state) {
-            Ok(slot) => slot,
-            Err(refused) => return refused,
-        };
+    guard_slot(c, function, state, |component, slot| {
         let snapshot = component.instance.snapshot();
         store_state(component, slot, snapshot)
     })
@@ -82,11 +94,7 @@ pub unsafe fn free(
     function: &'static Function,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, function, |component| {
-        let slot = match state_slot(component, state) {
-            Ok(slot) => slot,
-            Err(refused) => return refused,
-        };
+    guard_slot(c, function, state, |component, slot| {
         if slot.is_null() {
             return fmi2Status_fmi2OK;
         }
@@ -160,11 +168,7 @@ pub unsafe fn deserialize(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(c, function, |component| {
-        let slot = match state_slot(component, state) {
-            Ok(slot) => slot,
-            Err(refused) => return refused,
-        };
+    guard_slot(c, function, state, |component, slot| {
         // SAFETY: the master passes `size` readable bytes.
         let Some(input) = (unsafe { slice(bytes, size) }) else {
             return null_argument(component, "serializedState");

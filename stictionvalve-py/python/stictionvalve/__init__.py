@@ -25,6 +25,8 @@ from ._native import simulate as _simulate
 from .fmus import fmu_path
 
 MODELS = tuple(model_names())
+# The process types fit_loop and detect read a record as.
+PROCESSES = ("self-regulating", "integrating")
 
 # The fits and detect need the [fit] extra (scipy): imported when first used, so that
 # `simulate` needs numpy alone.
@@ -42,7 +44,7 @@ def __getattr__(name):
     return value
 
 
-__all__ = ["MODELS", "Detection", "LoopFit", "ValveFit", "compare_models", "detect",
+__all__ = ["MODELS", "PROCESSES", "Detection", "LoopFit", "ValveFit", "compare_models", "detect",
            "fit_loop", "fit_valve", "fmu_path", "simulate"]
 
 

@@ -193,7 +193,7 @@ COMMAND_EXTRAS = {"fit": ("fit",), "detect": ("fit",), "sweep": ("sweep",)}
 def parser():
     """The `stictionvalve` command's parser, and the detect command's runner (None when the
     [fit] extra is missing). The documentation's CLI reference is written from it."""
-    from . import MODELS
+    from . import MODELS, PROCESSES
 
     root = argparse.ArgumentParser(prog="stictionvalve", description=__doc__.split("\n\n")[0])
     commands = root.add_subparsers(dest="command", required=True)
@@ -209,7 +209,7 @@ def parser():
     fit.add_argument("--every", type=int, default=1,
                      help="keep one sample in N (a long record fits N times faster)")
     fit.add_argument("--model", default="revised", choices=[*MODELS, "all"])
-    fit.add_argument("--process", choices=["self-regulating", "integrating"],
+    fit.add_argument("--process", choices=PROCESSES,
                      help="with --pv: the process type (default: the better fit of the two)")
     fit.add_argument("--gain-sign", type=int, choices=[1, -1],
                      help="with --pv: 1 when opening the valve raises PV, -1 when it lowers it "

@@ -39,11 +39,10 @@ require("fit", "stictionvalve.fit_loop", ("scipy",))
 
 from scipy.signal import lfilter  # noqa: E402
 
-from . import search
+from . import PROCESSES, search
 from ._native import simulate as _simulate
 from .fit import MIN_SAMPLES, FrictionBands
 
-PROCESSES = ("self-regulating", "integrating")
 # The self-regulating process's time constants searched, in samples (a factor 2.4 apart).
 TIME_CONSTANTS = tuple(float(tau) for tau in np.geomspace(0.5, 512.0, 9))
 # The noise model's moving-average terms searched: 0 a load entering as an equation error (a

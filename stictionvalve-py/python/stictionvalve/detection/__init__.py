@@ -22,10 +22,10 @@ import numpy as np
 from ..extras import require
 
 require("fit", "stictionvalve.detect", ("scipy",))
+from .. import PROCESSES
 from . import bicoherence, combine, features, horch, oscillation, quantify, shape
 from .record import Finding, UnusableRecord, prepare
 
-PROCESSES = ("self-regulating", "integrating")
 # A cycle shorter than this many samples has no shape to read (a triangle and a sine of 4
 # samples are the same 4 points).
 MIN_PERIOD_SAMPLES = 8

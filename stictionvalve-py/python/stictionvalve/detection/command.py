@@ -9,6 +9,7 @@ import json
 import math
 import sys
 
+from .. import PROCESSES
 from ..table import numeric_column, read_table, time_column
 
 
@@ -26,7 +27,7 @@ def add_parser(commands):
     timing.add_argument("--ts", type=float, help="the sample period, s")
     parser.add_argument("--op-range", nargs=2, type=float, metavar=("LO", "HI"),
                         help="OP's range when it is not 0-100 %%")
-    parser.add_argument("--process", choices=["self-regulating", "integrating"],
+    parser.add_argument("--process", choices=PROCESSES,
                         help="the process type (default: read from the record)")
     parser.add_argument("--gaps", choices=["interpolate", "refuse"], default="interpolate",
                         help="missing samples (NaN): interpolated (default) or refused")

@@ -6,6 +6,17 @@ from pathlib import Path
 import numpy as np
 
 
+def read_parquet_without_threads(path):
+    """A Parquet file or folder as a DataFrame, read on this thread alone. Arrow's thread pool,
+    once started, can abort the interpreter at exit (`terminate called without an active
+    exception`, apache/arrow#34314): a command that read a file and then exited 2 on a bad
+    column was seen to end in SIGABRT under load. A historian record is small; threads buy
+    nothing here."""
+    import pyarrow.parquet as pq
+
+    return pq.read_table(str(path), use_threads=False).to_pandas(use_threads=False)
+
+
 def read_table(path):
     import pandas as pd
 
@@ -16,7 +27,7 @@ def read_table(path):
         raise ValueError(f"{path}: no such file")
     try:
         if path.suffix.lower() in (".parquet", ".pq"):
-            table = pd.read_parquet(path)
+            table = read_parquet_without_threads(path)
         else:
             table = pd.read_csv(path)
     except pd.errors.EmptyDataError:

@@ -67,7 +67,7 @@ def _read_back(paths, loops, samples):
     """Why the partition's files are not whole, or None."""
     import pyarrow.parquet as pq
 
-    labels = pq.read_table(paths["labels"], columns=["loop", "status"])
+    labels = pq.read_table(paths["labels"], columns=["loop", "status"], use_threads=False)
     if labels.num_rows != len(loops) or labels.column("loop").to_pylist() != list(loops):
         return f"the labels hold {labels.num_rows} rows for {len(loops)} loops"
     ok = sum(1 for s in labels.column("status").to_pylist() if s == "ok")

@@ -236,7 +236,7 @@ def _run_locked(settings, directory, scheduler, workers, progress, client, verbo
     if any((directory / "labels").glob("part-*.parquet")):  # none when every task was lost
         import pyarrow.parquet as pq
 
-        labels = pq.read_table(directory / "labels", columns=["status"]).column("status")
+        labels = pq.read_table(directory / "labels", columns=["status"], use_threads=False).column("status")
         loops = len(labels)
         failed = sum(1 for s in labels.to_pylist() if s != "ok")
     return Outcome(partitions=settings.partitions, skipped=skipped, loops=loops, failed=failed,
@@ -245,9 +245,10 @@ def _run_locked(settings, directory, scheduler, workers, progress, client, verbo
 
 def read(out):
     """(labels, traces) of a sweep's directory as pandas DataFrames, in loop order."""
-    import pandas as pd
+    from ..table import read_parquet_without_threads
 
     directory = Path(out)
-    labels = pd.read_parquet(directory / "labels").sort_values("loop", kind="stable")
-    traces = pd.read_parquet(directory / "traces").sort_values(["loop", "k"], kind="stable")
+    labels = read_parquet_without_threads(directory / "labels").sort_values("loop", kind="stable")
+    traces = read_parquet_without_threads(directory / "traces").sort_values(["loop", "k"],
+                                                                            kind="stable")
     return labels.reset_index(drop=True), traces.reset_index(drop=True)

@@ -30,7 +30,8 @@ from stictionvalve.detection import MIN_PERIOD_SAMPLES, combine, detect, oscilla
 BENCH_SEED = 2026
 KINDS = (("sticky", 0.45), ("clean", 0.2), ("external", 0.2), ("tuning", 0.15))
 ARTEFACTS = ("none", "compression", "quantisation", "cascade", "slow", "sp_steps")
-METHODS = ("oscillation", "horch_ccf", "horch_derivative", "bicoherence", "curve_fitting")
+METHODS = ("oscillation", "horch_ccf", "horch_derivative", "bicoherence", "curve_fitting",
+           "hammerstein")
 BANDS = [0.0, 1.0, 2.0, 4.0, 8.0, math.inf]
 
 
@@ -173,8 +174,8 @@ def targets(cases):
     called-sticky share of stiction-free ones, median |S error| / S and |J error| / J where
     the verdict is True, median seconds a record)."""
     cycling = [c for c in cases if c.sticky and c.oscillates]
-    # Of those, the ones whose cycle the record samples 8 times or more (the rest "cannot
-    # tell": a shape of fewer samples is not read).
+    # Of those, the ones whose cycle the record samples MIN_PERIOD_SAMPLES times or more (the
+    # rest "cannot tell": a shape of fewer samples is not read).
     visible = [c for c in cycling
                if (c.detection.cycle.get("period_samples") or 0) >= MIN_PERIOD_SAMPLES]
     free = [c for c in cases if not c.sticky]
@@ -247,8 +248,9 @@ def section(out_dir, count=240):
         "controller. No real plant record was used to build or tune any of it.",
         f"Against the issue's synthetic targets: {measured['detected']:.0%} of the "
         f"{cycling} sticky records whose PV cycles are called sticky (target 95 %), "
-        f"{measured['detected_visible']:.0%} of the {visible} whose cycle spans 8 samples or "
-        "more (the others, sampled too slowly for their cycle, get 'cannot tell'); "
+        f"{measured['detected_visible']:.0%} of the {visible} whose cycle spans "
+        f"{MIN_PERIOD_SAMPLES} samples or more (the others, sampled too slowly for their "
+        "cycle, get 'cannot tell'); "
         f"{measured['false_alarms']:.0%} of the {free} stiction-free records are (target at "
         f"most 5 %); where the verdict is True ({hits} records) S comes back with a median "
         f"relative error of {_fmt(measured['s_error'])} (target 0.10) and J "

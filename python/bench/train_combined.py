@@ -23,20 +23,26 @@ from scipy.optimize import minimize
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from detect_benchmark import draw_case  # noqa: E402
-from stictionvalve.detection import MIN_PERIOD_SAMPLES, detect, features, oscillation  # noqa: E402,E501
+from stictionvalve.detection import (MIN_PERIOD_SAMPLES, combine, detect, features,  # noqa: E402
+                                     oscillation)
 
 TRAINING_SEED = 7001
 # The figures the model reads. The oscillation test's regularity and correlation are left out:
 # how regular a cycle from outside is depends on how this benchmark draws its disturbances,
 # not on the valve, and a model that learned it would not carry over to a plant.
-MODEL_FEATURES = tuple(n for n in features.NAMES if n not in ("regularity", "correlation"))
+# The Hammerstein test is left out too: it is the verdict's second condition (`combine.sticky`),
+# not a figure to be weighed against the shape's.
+MODEL_FEATURES = tuple(n for n in features.NAMES
+                       if n not in ("regularity", "correlation", "hammerstein"))
 L2 = 1.0
 OUT = (Path(__file__).resolve().parents[2] / "stictionvalve-py" / "python" / "stictionvalve"
        / "detection" / "combined_model.py")
 
 
 def examples(count, seed=TRAINING_SEED, samples=751):
-    rows, labels = [], []
+    """(figures of MODEL_FEATURES, labels, Hammerstein statistics) of the records that reach
+    the model."""
+    rows, labels, statistics = [], [], []
     for index in range(count):
         kind, _, record = draw_case(seed, index, samples)
         found = detect(record.op, record.pv, time=record.time, quantify_friction=False)
@@ -49,7 +55,8 @@ def examples(count, seed=TRAINING_SEED, samples=751):
             continue
         rows.append([found.figures[name] for name in MODEL_FEATURES])
         labels.append(1.0 if record.sticky else 0.0)
-    return np.array(rows, dtype=float), np.array(labels)
+        statistics.append(next(m.value for m in found.methods if m.name == "hammerstein"))
+    return np.array(rows, dtype=float), np.array(labels), np.array(statistics, dtype=float)
 
 
 def fit(x, y):
@@ -68,8 +75,7 @@ def fit(x, y):
 
 def main():
     count = int(sys.argv[1]) if len(sys.argv) > 1 else 800
-    x, y = examples(count)
-    np.savez(Path("/tmp") / "train_examples.npz", x=x, y=y) if "--keep" in sys.argv else None
+    x, y, statistics = examples(count)
     theta, means, spreads, z = fit(x, y)
     predicted = (theta[0] + z @ theta[1:]) >= 0
     accuracy = float(np.mean(predicted == (y == 1)))
@@ -86,6 +92,14 @@ def main():
     print(f"{len(y)} examples ({int(y.sum())} sticky), training accuracy {accuracy:.3f}")
     for name, (_, _, weight) in sorted(weights.items(), key=lambda item: -abs(item[1][2])):
         print(f"  {name:15s} {weight:+.3f}")
+    # The verdict's threshold is chosen from these training records, never the benchmark's.
+    scores = 1.0 / (1.0 + np.exp(-(theta[0] + z @ theta[1:])))
+    passes = np.nan_to_num(statistics, nan=-np.inf) >= combine.HAMMERSTEIN_LR
+    print("score threshold: sticky called (of the sticky), stiction-free called (of those), "
+          "with the Hammerstein test")
+    for threshold in (0.2, 0.3, 0.4, 0.5, 0.6):
+        called = (scores >= threshold) & passes
+        print(f"  {threshold:.1f}: {np.mean(called[y == 1]):.3f} {np.mean(called[y == 0]):.3f}")
 
 
 if __name__ == "__main__":

@@ -15,13 +15,13 @@ from stictionvalve.detection.record import interpolate_held, repeated_share
 from isa.reference import RevisedValve
 
 
-def plain_loop(fs, fd, samples=2500, ts=1.0, outside=None, load_sd=0.02, seed=0):
+def plain_loop(fs, fd, samples=2500, ts=1.0, outside=None, load_sd=0.02, seed=0, detune=1.0):
     """(op, pv) of PI + valve + FOPDT (K 1.5, tau 20 s, theta 3 s) at ts; `outside` is
     (amplitude %, period s) of a sinusoidal load at the process input; fs = fd = 0 is a
-    linear valve."""
+    linear valve; `detune` multiplies the controller's gain (above 1: aggressive tuning)."""
     rng = np.random.default_rng(seed)
     gain, tau, delay = 1.5, 20.0, 3
-    kc, ti = tau / (gain * 2 * delay), tau
+    kc, ti = detune * tau / (gain * 2 * delay), tau
     pole = math.exp(-ts / tau)
     valve = RevisedValve(50.0, fs, fd)
     pv, integral, load = 75.0, 50.0, 0.0
@@ -70,6 +70,38 @@ def test_noise_through_a_linear_valve_is_not_stiction():
     found = detect(op, pv, ts=1.0)
     assert found.stiction is False
     assert math.isnan(found.S) and math.isnan(found.J)
+
+
+def _method(found, name):
+    return next(m for m in found.methods if m.name == name)
+
+
+def test_a_sticky_loop_sampled_slowly_is_still_called_sticky():
+    # The cycle is about 62 s: every 8 s is 7.7 samples a cycle.
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=6500)
+    found = detect(op[::8], pv[::8], ts=8.0)
+    assert 5 < found.cycle["period_samples"] < 9
+    assert found.stiction is True, (found.reason, found.methods)
+    assert _method(found, "hammerstein").verdict is True
+
+
+def test_aggressive_tuning_that_cycles_in_five_samples_is_linear_between_op_and_pv():
+    # A linear valve behind a controller at 2.6 times its tuning rings every ~14 s, read every
+    # 3 s: its shape cannot be told from stick-slip at that rate, but nothing between OP and PV
+    # is nonlinear, and the Hammerstein test says so.
+    op, pv = plain_loop(fs=0.0, fd=0.0, samples=6000, detune=2.6, load_sd=0.3, seed=1)
+    found = detect(op[::3], pv[::3], ts=3.0)
+    assert found.cycle["oscillates"] and 4 < found.cycle["period_samples"] < 6
+    assert _method(found, "hammerstein").verdict is False
+    assert found.stiction is False, (found.reason, found.methods)
+
+
+def test_a_cycle_of_fewer_than_four_samples_cannot_tell():
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=12000)
+    found = detect(op[::20], pv[::20], ts=20.0)
+    assert found.cycle["period_samples"] < 4
+    assert found.stiction is None
+    assert "too few samples" in found.reason
 
 
 def test_a_dead_transmitter_cannot_tell_and_says_so():

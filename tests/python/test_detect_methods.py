@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from stictionvalve.detection import bicoherence, horch, oscillation, shape
+from stictionvalve.detection import bicoherence, combine, horch, oscillation, quantify, shape
 
 T = np.arange(3000.0)
 PERIOD = 100.0
@@ -34,6 +34,24 @@ def test_curve_fitting_tells_a_triangle_from_a_sine():
     # Noise does not turn a sine into a triangle.
     noisy = sine + np.random.default_rng(3).normal(0, 0.05, len(T))
     assert shape.stiction_index(noisy, sine) < shape.NONE_BELOW
+
+
+def test_a_triangle_read_12_times_a_cycle_with_its_apexes_between_samples_is_a_triangle():
+    # 12.4 samples a cycle: the apexes fall between samples, wherever the phase puts them.
+    t = np.arange(300.0)
+    for phase in (0.0, 0.3, 0.5, 0.8):
+        triangle = (2 / math.pi) * np.arcsin(np.sin(2 * math.pi * (t + phase) / 12.4))
+        sine = np.sin(2 * math.pi * (t + phase) / 12.4)
+        assert shape.stiction_index(triangle, sine) > shape.STICTION_ABOVE, phase
+        assert shape.stiction_index(sine, sine) < shape.NONE_BELOW, phase
+
+
+def test_half_cycles_of_four_samples_are_not_read():
+    # Both curves pass through four points: no shape can be told there.
+    t = np.arange(200.0)
+    assert shape.half_cycles(np.sin(2 * math.pi * (t + 0.5) / 8.0)) == []
+    assert math.isnan(shape.stiction_index(np.sin(2 * math.pi * t / 8.0),
+                                           np.sin(2 * math.pi * (t + 0.5) / 8.0)))
 
 
 def test_half_cycles_are_the_spans_between_zero_crossings():
@@ -105,3 +123,70 @@ def test_a_long_record_is_read_where_it_oscillates():
     cycling = np.sin(W * np.arange(1500)) + rng.normal(0, 0.1, 1500)
     found = oscillation.find(np.r_[quiet, cycling])
     assert found.oscillates and found.start >= 2250
+
+
+def _first_order(inputs, pole=0.8, gain=1.5, delay=2):
+    """PV of a first-order process with dead time driven by `inputs` (plain Python)."""
+    pv, out = 0.0, []
+    for k in range(len(inputs)):
+        pv = pole * pv + gain * (1 - pole) * (inputs[k - delay] if k >= delay else inputs[0])
+        out.append(pv)
+    return np.array(out)
+
+
+def _dead_band(op, band):
+    """A valve that moves only once OP is `band` away from it, then to OP less half the band
+    (a backlash: no slip jump), worked out by hand."""
+    mv, out = op[0], []
+    for u in op:
+        if u - mv > band / 2:
+            mv = u - band / 2
+        elif mv - u > band / 2:
+            mv = u + band / 2
+        out.append(mv)
+    return np.array(out)
+
+
+def test_the_hammerstein_test_sees_a_valve_between_op_and_pv_and_none_without_one():
+    rng = np.random.default_rng(3)
+    # A triangle OP of 8 % peak to peak, 40 samples a cycle, plus noise.
+    op = 50 + 4 * (2 / math.pi) * np.arcsin(np.sin(2 * math.pi * T[:750] / 40))
+    op = op + rng.normal(0, 0.1, op.size)
+    noise = rng.normal(0, 0.05, op.size)
+    through_valve = _first_order(_dead_band(op, 3.0)) + noise
+    linear = _first_order(op) + noise
+    sticky_ratio, samples = quantify.valve_against_linear(op, through_valve)
+    linear_ratio, _ = quantify.valve_against_linear(op, linear)
+    assert samples > 700
+    # The statistic, samples x ln ratio, against the verdict's threshold. The process's dead
+    # time (2 samples and 4.5 samples' lag) falls between the fit's whole samples: without its
+    # fractions of a sample the linear record's statistic was 109.
+    assert sticky_ratio * samples > 10 * combine.HAMMERSTEIN_LR, sticky_ratio
+    assert linear_ratio * samples < combine.HAMMERSTEIN_LR, linear_ratio
+    # OP's unit does not matter: the grid is a share of OP's range.
+    scaled, _ = quantify.valve_against_linear(op * 10, through_valve)
+    assert scaled == pytest.approx(sticky_ratio, rel=1e-9)
+
+
+def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():
+    rng = np.random.default_rng(8)
+    mv = np.cumsum(rng.normal(0, 1, 400))
+    pv = np.convolve(mv, [0.0, 0.0, 0.5, 0.3, 0.2])[:400] + rng.normal(0, 0.5, 400)
+    fit = quantify.ProcessFit(pv, None)
+    skip, n = fit.max_delay + 2, len(mv)
+    best = math.inf
+    for pole in fit.poles:
+        # MV through 1 / (1 - a q^-1) (an integrator at a = 1), written out sample by sample.
+        x, state = [], 0.0
+        for value in mv - (mv[0] if pole < 1 else np.mean(mv)):
+            state = pole * state + value
+            x.append(state)
+        x = np.array(x)
+        for d in range(fit.max_delay + 1):
+            for f in quantify.DELAY_FRACTIONS:
+                row = (1 - f) * x[skip - 1 - d:n - 1 - d] + f * x[skip - 2 - d:n - 2 - d]
+                design = np.column_stack((row, np.ones_like(row)))
+                coefficients, *_ = np.linalg.lstsq(design, pv[skip:], rcond=None)
+                residual = pv[skip:] - design @ coefficients
+                best = min(best, float(residual @ residual) / len(residual))
+    assert fit.loss(mv) == pytest.approx(best, rel=1e-9)

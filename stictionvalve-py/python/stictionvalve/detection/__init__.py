@@ -26,9 +26,11 @@ from .. import PROCESSES
 from . import bicoherence, combine, features, horch, oscillation, quantify, shape
 from .record import Finding, UnusableRecord, prepare
 
-# A cycle shorter than this many samples has no shape to read (a triangle and a sine of 4
-# samples are the same 4 points).
-MIN_PERIOD_SAMPLES = 8
+# A cycle shorter than this many samples has no shape to read (a triangle and a sine of 3
+# samples are the same 3 points). From 4 to 8 samples a cycle the shape figures still told
+# sticky valves from outside oscillations on the synthetic records, and the Hammerstein test
+# told them from aggressive tuning.
+MIN_PERIOD_SAMPLES = 4
 # How much more triangular PV must be than OP to be reported as an integrating loop's.
 INTEGRATING_MARGIN = 0.1
 
@@ -111,6 +113,13 @@ def methods_on(figures, cycle, process):
                         nli > bicoherence.NLI_THRESHOLD, nli,
                         f"NLI > {bicoherence.NLI_THRESHOLD} (NGI = {figures['ngi']:.3g})",
                         bicoherence.REFERENCE))
+    ratio = figures["hammerstein"]
+    statistic = ratio * (cycle.stop - cycle.start) if math.isfinite(ratio) else math.nan
+    found.append(Method("hammerstein", None if math.isnan(statistic) else
+                        statistic >= combine.HAMMERSTEIN_LR, statistic,
+                        f"samples x ln(L_linear / L_valve) >= {combine.HAMMERSTEIN_LR:g} (a sticky "
+                        "valve explains PV from OP better than a linear one)",
+                        quantify.REFERENCE_HAMMERSTEIN))
     si = figures["si_pv"] if process == "integrating" else figures["si_op"]
     verdict = (None if math.isnan(si) or shape.NONE_BELOW <= si <= shape.STICTION_ABOVE
                else si > shape.STICTION_ABOVE)
@@ -176,7 +185,7 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
                          "its shape; a record sampled at least "
                          f"{MIN_PERIOD_SAMPLES / cycle.period:.2g} times faster can tell",
                          methods=found, period=cycle.period * record.ts, **base)
-    stiction = bool(cycle.oscillates) and score >= combine.STICTION_SCORE
+    stiction = bool(cycle.oscillates) and combine.sticky(score, found)
     detection = Detection(stiction, score, combine.reason(found, stiction, cycle.period *
                                                            record.ts), methods=found,
                           period=cycle.period * record.ts, **base)

@@ -4,18 +4,34 @@ writes `combined_model.py`; no real record was used to train or tune it).
 
 score = 1 / (1 + exp(-(b + sum_i w_i (x_i - m_i) / s_i))), with m_i and s_i the training
 records' mean and standard deviation of figure i; a figure the record cannot give (nan) counts
-as its mean, so adds nothing. The loop is called sticky when it oscillates (`oscillation`) and
-the score reaches STICTION_SCORE (0.4).
+as its mean, so adds nothing. The loop is called sticky when it oscillates (`oscillation`),
+the score reaches STICTION_SCORE and the Hammerstein test (`quantify.valve_against_linear`)
+reaches HAMMERSTEIN_LR: the shape of the cycle says stick-slip, and a sticky valve explains PV
+from OP better than a linear one (a cycle from aggressive tuning has a stick-slip shape when it
+is sampled slowly, but is linear between OP and PV).
 """
 
 import math
 
 from . import combined_model
 
-# Chosen on the detector benchmark's synthetic records (python/bench/detect_benchmark.py): at
-# 0.4, 89 % of the sticky records whose cycle spans 8 samples or more were called sticky and
-# 3.4 % of the stiction-free ones; at 0.5, 83 % and 3.0 %; at 0.3, 89 % and 4.3 %.
-STICTION_SCORE = 0.4
+# Chosen on the training records (python/bench/train_combined.py prints the table), never the
+# benchmark's: of the 578 that cycle in 4 samples or more, with the Hammerstein test, 79 % of
+# the sticky ones are called sticky and 4.8 % of the stiction-free ones at 0.3; 74 % and 3.1 %
+# at 0.4; 82 % and 7.2 % at 0.2.
+STICTION_SCORE = 0.3
+
+# The Hammerstein test's threshold on samples x ln(L_linear / L_valve), chi-squared with two
+# degrees of freedom for a linear valve: 13.8 at p = 0.001; twice that, as the grid over S and
+# J and the process's misfit make the statistic larger than the chi-squared's.
+HAMMERSTEIN_LR = 30.0
+
+
+def sticky(score, methods):
+    """The combined verdict on a cycle: the score and the Hammerstein test both."""
+    hammerstein = next((m for m in methods if m.name == "hammerstein"), None)
+    return (math.isfinite(score) and score >= STICTION_SCORE and hammerstein is not None
+            and hammerstein.verdict is True)
 
 
 def score(figures):

@@ -2,7 +2,8 @@
 
 The apparent stiction of Choudhury et al. (2006), the width along OP of the ellipse fitted to
 PV against OP, both band-passed around the cycle (`bicoherence.apparent_stiction`), sets where
-S is looked for: 0.5-2 times it. Within that, S and J are the least loss of a Hammerstein fit on
+S is looked for: 0.5-4 times it (the ellipse's width fell short of the true S by 1.1-4 times
+on the benchmark's sticky records: a stick-slip cycle is no ellipse). Within that, S and J are the least loss of a Hammerstein fit on
 a grid (J over 0-1.5 S): the revised model (`simulate`) maps OP to MV for a trial (S, J); the process
 is fitted to PV as a simulation from MV, not as a one-step prediction, so measurement noise
 does not enter the regressors: for each pole a = exp(-1 / tau) on a grid of time constants (or
@@ -35,8 +36,22 @@ from . import bicoherence, oscillation
 
 TIME_CONSTANTS = (0.5, 1, 2, 4, 8, 16, 32, 64)  # in samples
 MAX_DELAY = 10  # samples
-S_POINTS = 11
+# Fractions of a sample added to each whole dead time: with whole samples only, a linear
+# valve's record was fitted 16 % better by a small dead band, the valve's lag standing in for
+# the missing fraction, and the Hammerstein test called a linear loop sticky.
+DELAY_FRACTIONS = (0.0, 0.25, 0.5, 0.75)
+S_POINTS = 15
 J_POINTS = 16
+# S is the fit's plus OP's mean travel in this many samples: chosen on the development records
+# (seed 3033, 21 sticky ones called sticky: S's median error 0.26 without, 0.11 with), checked
+# on the benchmark's held-out ones (seed 2026: 0.19 without, 0.13 with); J is left as fitted (no
+# such term helped it on either).
+UNSEEN_TRAVEL = 1.5
+REFERENCE_HAMMERSTEIN = ("Srinivasan, Rengaswamy, Narasimhan, Miller, Ind. Eng. Chem. Res. 44 "
+                         "(2005) 6719-6728")
+# The Hammerstein test's grid: S as a share of OP's range, and J / S.
+LR_STICK_SHARES = np.geomspace(0.02, 2.0, 21)
+LR_SLIP_RATIOS = (0.0, 0.25, 0.5, 0.75, 1.0)
 
 
 def _regressor(mv, pole):
@@ -45,45 +60,90 @@ def _regressor(mv, pole):
     return np.cumsum(mv - np.mean(mv))
 
 
-def output_error_losses(rows, y):
-    """Per row x of `rows`: the mean squared residual of the least-squares y = K x + c."""
-    dx = rows - rows.mean(axis=1, keepdims=True)
-    dy = y - y.mean()
-    var = np.einsum("ij,ij->i", dx, dx)
-    gain = np.where(var > 0, dx @ dy / np.where(var > 0, var, 1.0), 0.0)
-    residuals = dy - gain[:, None] * dx
-    return np.einsum("ij,ij->i", residuals, residuals) / len(y)
-
-
 class ProcessFit:
-    """The best process for each MV over poles and dead times: `loss(mv)`."""
+    """The best process for each MV over poles and dead times: `loss(mv)`. `process` None
+    tries the stable poles and the integrator both."""
 
     def __init__(self, pv, process):
         self.pv = np.asarray(pv, dtype=float)
         self.max_delay = max(1, min(MAX_DELAY, len(pv) // 20))
-        self.poles = ([1.0] if process == "integrating" else
-                      [math.exp(-1.0 / tau) for tau in TIME_CONSTANTS])
+        stable = [math.exp(-1.0 / tau) for tau in TIME_CONSTANTS]
+        self.poles = {"integrating": [1.0], None: stable + [1.0]}.get(process, stable)
+
+    @property
+    def samples(self):
+        """How many residuals a loss averages."""
+        return len(self.pv) - self.max_delay - 2
 
     def loss(self, mv):
-        n, skip = len(mv), self.max_delay + 1
+        """The least mean squared residual of PV = K x + c over the poles and dead times, x
+        being MV through the pole and delayed. PV[k] answers MV up to k - 1 - d (MV[k] already
+        answers PV[k] through the controller: a regressor holding it fits the feedback). A dead
+        time between two samples, d + f, is MV interpolated between them (fixed weights, one
+        gain: two free taps would let the fit invert the controller). Every candidate's sums
+        are read off each window's own (the record is short: numpy's cost a call counts)."""
+        skip = self.max_delay + 2
         y = self.pv[skip:]
-        best = math.inf
-        for pole in self.poles:
-            base = _regressor(mv, pole)
-            # PV[k] answers MV up to k - 1 - d (MV[k] already answers PV[k] through the
-            # controller: a regressor holding it fits the feedback).
-            rows = np.array([base[skip - 1 - d:n - 1 - d] for d in range(self.max_delay + 1)])
-            best = min(best, float(np.min(output_error_losses(rows, y))))
-        return best
+        m = len(y)
+        dy = y - y.mean()
+        yy = float(dy @ dy)
+        a = 1 - np.asarray(DELAY_FRACTIONS)[:, None]
+        b = 1 - a
+        # Window w (w = 0 .. max_delay + 1) of pole p holds x_p[k - 1 - w], k = skip .. n - 1.
+        first = skip - 1 - np.arange(self.max_delay + 2)
+        bases = np.array([_regressor(mv, pole) for pole in self.poles])
+        windows = np.lib.stride_tricks.sliding_window_view(bases, m, axis=1)[:, first]
+        cross = windows @ dy
+        sums = windows.sum(axis=2)
+        squares = np.einsum("pij,pij->pi", windows, windows)
+        neighbours = np.einsum("pij,pij->pi", windows[:, :-1], windows[:, 1:])
+        # Rows (p, f, d) = (1 - f) window d + f window d + 1, for every pole, d and f at once.
+        xy = a * cross[:, None, :-1] + b * cross[:, None, 1:]
+        mean = (a * sums[:, None, :-1] + b * sums[:, None, 1:]) / m
+        xx = (a * a * squares[:, None, :-1] + 2 * a * b * neighbours[:, None]
+              + b * b * squares[:, None, 1:] - m * mean * mean)
+        tiny = 1e-12 * max(float(squares.max()), 1e-300)
+        explained = np.where(xx > tiny, xy * xy / np.where(xx > tiny, xx, 1.0), 0.0)
+        return (yy - float(explained.max())) / m
+
+
+def valve_against_linear(op, pv):
+    """(ln(L_linear / L_valve), samples): how much better PV is explained from OP through a
+    sticky valve than through a linear one, the Hammerstein test of Srinivasan, Rengaswamy,
+    Narasimhan and Miller (Ind. Eng. Chem. Res. 44, 2005, 6719-6728), read as a likelihood
+    ratio: samples x ln(L_linear / L_valve) is chi-squared with two degrees of freedom (S and J)
+    when the valve is linear. L is the output-error loss of `ProcessFit` over poles (the
+    integrator too: the process type is not assumed) and dead times; L_valve the least over a
+    grid of S (2-200 % of OP's range in the window, so OP's unit does not matter) and J / S. Stiction is a nonlinearity between OP and PV, so
+    a cycle that the linear valve explains as well (aggressive tuning) is not stiction's; an
+    oscillating load can also be fitted better by a valve (its dead band delays OP's answer),
+    so the test is necessary, not sufficient."""
+    op = np.asarray(op, dtype=float)
+    spread = float(np.ptp(op))
+    if not spread > 0:
+        return math.nan, 0
+    # OP mapped onto 25-75 % (the valve models clip at 0 and 100 %): the figure is the same
+    # in any unit of OP.
+    op = np.ascontiguousarray(25.0 + 50.0 * (op - np.min(op)) / spread)
+    processes = ProcessFit(pv, None)
+    linear = processes.loss(op)
+    valve = math.inf
+    for s in 50.0 * LR_STICK_SHARES:
+        for ratio in LR_SLIP_RATIOS:
+            mv, _ = _simulate(op, s * (1 + ratio) / 2, s * (1 - ratio) / 2, "revised", 1.0)
+            valve = min(valve, processes.loss(mv))
+    if not (linear > 0 and valve > 0):
+        return math.nan, processes.samples
+    return math.log(linear / valve), processes.samples
 
 
 def refine(op, pv, s_apparent, process):
-    """(S, J) of the least loss on a grid of S over 0.5-2 times the apparent stiction and of J
+    """(S, J) of the least loss on a grid of S over 0.5-4 times the apparent stiction and of J
     over 0-1.5 S."""
     processes = ProcessFit(pv, process)
     op = np.ascontiguousarray(op, dtype=float)
     best = (math.inf, math.nan, math.nan)
-    for s in s_apparent * np.geomspace(0.5, 2.0, S_POINTS):
+    for s in s_apparent * np.geomspace(0.5, 4.0, S_POINTS):
         for j in np.linspace(0.0, 1.5 * s, J_POINTS):
             mv, _ = _simulate(op, (s + j) / 2, (s - j) / 2, "revised", 1.0)
             best = min(best, (processes.loss(mv), float(s), float(j)))
@@ -97,4 +157,9 @@ def friction(op, pv, process, period):
                                       oscillation.band_passed(pv, period))
     if not (math.isfinite(s) and s > 0):
         return math.nan, math.nan
-    return refine(op, pv, s, process)
+    stick, slip = refine(op, pv, s, process)
+    # The fitted valve turns and slips only where OP was recorded; the real one where OP went
+    # between two records, further by about a sample's travel at each end of the band (the
+    # controller's answer to a slip turns OP back within a sample). At the true S the valve
+    # simulated on a 10 s record's OP slipped 3 times where the real one slipped 89.
+    return stick + UNSEEN_TRAVEL * float(np.mean(np.abs(np.diff(op)))), slip

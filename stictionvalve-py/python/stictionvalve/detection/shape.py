@@ -17,11 +17,14 @@ import numpy as np
 
 STICTION_ABOVE = 0.6
 NONE_BELOW = 0.4
+APEXES = 24  # trial apex times of a half cycle
 REFERENCE = "He, Wang, Pottmann, Qin, Ind. Eng. Chem. Res. 46 (2007) 4549-4560"
 
 
-def half_cycles(y, min_length=4):
-    """(start, stop) of the spans between consecutive zero crossings of y."""
+def half_cycles(y, min_length=5):
+    """(start, stop) of the spans between consecutive zero crossings of y, of `min_length`
+    samples or more: the triangle and the half sine have four free figures each, so on four
+    samples both pass through every point and SI says nothing."""
     sign = np.signbit(y)
     at = np.flatnonzero(sign[1:] != sign[:-1]) + 1
     return [(int(a), int(b)) for a, b in zip(at[:-1], at[1:]) if b - a >= min_length]
@@ -44,11 +47,14 @@ def sine_error(values):
 
 
 def triangle_error(values):
-    """The best triangle's mean squared error: continuous, piecewise linear, one apex."""
+    """The best triangle's mean squared error: continuous, piecewise linear, one apex, the apex
+    anywhere between the second and the last but one sample: on a cycle of 8 samples the
+    apex lies between two of them, and a triangle held to apexes on samples lost to the sine
+    (whose frequency and phase are free): SI 0.18 for a sticky valve's OP read every 8 s."""
     n = len(values)
     t = np.arange(n, dtype=float)
     best = math.inf
-    for apex in np.linspace(1, n - 2, min(n - 2, 24)):
+    for apex in np.linspace(1, n - 2, APEXES):
         rising = np.clip(t / apex, 0, 1) * (t <= apex)
         falling = np.clip((n - 1 - t) / (n - 1 - apex), 0, 1) * (t > apex)
         hat = rising + falling

@@ -77,10 +77,12 @@ def _method(found, name):
 
 
 def test_a_sticky_loop_sampled_slowly_is_still_called_sticky():
-    # The cycle is about 62 s: every 8 s is 7.7 samples a cycle.
+    # The cycle is about 62 s: every 5 s is 12 samples a cycle, half cycles of 6, whose
+    # triangle apexes fall between samples (the shape index read 0.2 there when apexes were
+    # held to samples).
     op, pv = plain_loop(fs=3.0, fd=1.5, samples=6500)
-    found = detect(op[::8], pv[::8], ts=8.0)
-    assert 5 < found.cycle["period_samples"] < 9
+    found = detect(op[::5], pv[::5], ts=5.0)
+    assert 10 < found.cycle["period_samples"] < 14
     assert found.stiction is True, (found.reason, found.methods)
     assert _method(found, "hammerstein").verdict is True
 

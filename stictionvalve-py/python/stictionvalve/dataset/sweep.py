@@ -236,7 +236,8 @@ def _run_locked(settings, directory, scheduler, workers, progress, client, verbo
     if any((directory / "labels").glob("part-*.parquet")):  # none when every task was lost
         import pyarrow.parquet as pq
 
-        labels = pq.read_table(directory / "labels", columns=["status"], use_threads=False).column("status")
+        labels = pq.read_table(directory / "labels", columns=["status"],
+                               use_threads=False).column("status")
         loops = len(labels)
         failed = sum(1 for s in labels.to_pylist() if s != "ok")
     return Outcome(partitions=settings.partitions, skipped=skipped, loops=loops, failed=failed,

@@ -117,10 +117,11 @@ def valve_against_linear(op, pv):
     ratio: samples x ln(L_linear / L_valve) is chi-squared with two degrees of freedom (S and J)
     when the valve is linear. L is the output-error loss of `ProcessFit` over poles (the
     integrator too: the process type is not assumed) and dead times; L_valve the least over a
-    grid of S (2-200 % of OP's range in the window, so OP's unit does not matter) and J / S. Stiction is a nonlinearity between OP and PV, so
-    a cycle that the linear valve explains as well (aggressive tuning) is not stiction's; an
-    oscillating load can also be fitted better by a valve (its dead band delays OP's answer),
-    so the test is necessary, not sufficient."""
+    grid of S (2-200 % of OP's range in the window, so OP's unit does not matter) and J / S.
+    Stiction is a nonlinearity between OP and PV, so a cycle that the linear valve explains as
+    well (aggressive tuning) is not stiction's; an oscillating load can also be fitted better
+    by a valve (its dead band delays OP's answer), so the test is necessary, not sufficient.
+    """
     op = np.asarray(op, dtype=float)
     spread = float(np.ptp(op))
     if not spread > 0:

@@ -251,7 +251,7 @@ def section(out_dir, count=240):
         f"{measured['detected_visible']:.0%} of the {visible} whose cycle spans "
         f"{MIN_PERIOD_SAMPLES} samples or more (the others, sampled too slowly for their "
         "cycle, get 'cannot tell'); "
-        f"{measured['false_alarms']:.0%} of the {free} stiction-free records are (target at "
+        f"{measured['false_alarms']:.1%} of the {free} stiction-free records are (target at "
         f"most 5 %); where the verdict is True ({hits} records) S comes back with a median "
         f"relative error of {_fmt(measured['s_error'])} (target 0.10) and J "
         f"{_fmt(measured['j_error'])} (target 0.25); `detect` takes "

@@ -55,7 +55,7 @@ def examples(count, seed=TRAINING_SEED, samples=751):
             continue
         rows.append([found.figures[name] for name in MODEL_FEATURES])
         labels.append(1.0 if record.sticky else 0.0)
-        statistics.append(next(m.value for m in found.methods if m.name == "hammerstein"))
+        statistics.append(found.figures["hammerstein"])
     return np.array(rows, dtype=float), np.array(labels), np.array(statistics, dtype=float)
 
 
@@ -94,7 +94,7 @@ def main():
         print(f"  {name:15s} {weight:+.3f}")
     # The verdict's threshold is chosen from these training records, never the benchmark's.
     scores = 1.0 / (1.0 + np.exp(-(theta[0] + z @ theta[1:])))
-    passes = np.nan_to_num(statistics, nan=-np.inf) >= combine.HAMMERSTEIN_LR
+    passes = np.array([combine.hammerstein_passes(s) is True for s in statistics])
     print("score threshold: sticky called (of the sticky), stiction-free called (of those), "
           "with the Hammerstein test")
     for threshold in (0.2, 0.3, 0.4, 0.5, 0.6):

@@ -155,17 +155,17 @@ def test_the_hammerstein_test_sees_a_valve_between_op_and_pv_and_none_without_on
     noise = rng.normal(0, 0.05, op.size)
     through_valve = _first_order(_dead_band(op, 3.0)) + noise
     linear = _first_order(op) + noise
-    sticky_ratio, samples = quantify.valve_against_linear(op, through_valve)
-    linear_ratio, _ = quantify.valve_against_linear(op, linear)
-    assert samples > 700
+    sticky = quantify.valve_against_linear(op, through_valve)
+    not_sticky = quantify.valve_against_linear(op, linear)
     # The statistic, samples x ln ratio, against the verdict's threshold. The process's dead
     # time (2 samples and 4.5 samples' lag) falls between the fit's whole samples: without its
     # fractions of a sample the linear record's statistic was 109.
-    assert sticky_ratio * samples > 10 * combine.HAMMERSTEIN_LR, sticky_ratio
-    assert linear_ratio * samples < combine.HAMMERSTEIN_LR, linear_ratio
+    assert sticky > 10 * combine.HAMMERSTEIN_LR, sticky
+    assert not_sticky < combine.HAMMERSTEIN_LR, not_sticky
     # OP's unit does not matter: the grid is a share of OP's range.
-    scaled, _ = quantify.valve_against_linear(op * 10, through_valve)
-    assert scaled == pytest.approx(sticky_ratio, rel=1e-9)
+    scaled = quantify.valve_against_linear(op * 10, through_valve)
+    assert scaled == pytest.approx(sticky, rel=1e-9)
+    assert math.isnan(quantify.valve_against_linear(np.full(op.size, 50.0), through_valve))
 
 
 def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():

@@ -113,10 +113,8 @@ def methods_on(figures, cycle, process):
                         nli > bicoherence.NLI_THRESHOLD, nli,
                         f"NLI > {bicoherence.NLI_THRESHOLD} (NGI = {figures['ngi']:.3g})",
                         bicoherence.REFERENCE))
-    ratio = figures["hammerstein"]
-    statistic = ratio * (cycle.stop - cycle.start) if math.isfinite(ratio) else math.nan
-    found.append(Method("hammerstein", None if math.isnan(statistic) else
-                        statistic >= combine.HAMMERSTEIN_LR, statistic,
+    statistic = figures["hammerstein"]
+    found.append(Method("hammerstein", combine.hammerstein_passes(statistic), statistic,
                         f"samples x ln(L_linear / L_valve) >= {combine.HAMMERSTEIN_LR:g} (a sticky "
                         "valve explains PV from OP better than a linear one)",
                         quantify.REFERENCE_HAMMERSTEIN))
@@ -185,7 +183,7 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
                          "its shape; a record sampled at least "
                          f"{MIN_PERIOD_SAMPLES / cycle.period:.2g} times faster can tell",
                          methods=found, period=cycle.period * record.ts, **base)
-    stiction = bool(cycle.oscillates) and combine.sticky(score, found)
+    stiction = bool(cycle.oscillates) and combine.sticky(score, figures)
     detection = Detection(stiction, score, combine.reason(found, stiction, cycle.period *
                                                            record.ts), methods=found,
                           period=cycle.period * record.ts, **base)

@@ -27,11 +27,15 @@ STICTION_SCORE = 0.3
 HAMMERSTEIN_LR = 30.0
 
 
-def sticky(score, methods):
-    """The combined verdict on a cycle: the score and the Hammerstein test both."""
-    hammerstein = next((m for m in methods if m.name == "hammerstein"), None)
-    return (math.isfinite(score) and score >= STICTION_SCORE and hammerstein is not None
-            and hammerstein.verdict is True)
+def hammerstein_passes(statistic):
+    """The Hammerstein test's verdict: True, False, or None when it could not be read."""
+    return None if math.isnan(statistic) else statistic >= HAMMERSTEIN_LR
+
+
+def sticky(score, figures):
+    """The combined verdict on a cycle's figures: the score and the Hammerstein test both."""
+    return (math.isfinite(score) and score >= STICTION_SCORE
+            and hammerstein_passes(figures.get("hammerstein", math.nan)) is True)
 
 
 def score(figures):

@@ -12,9 +12,9 @@ period in samples:
   square-ish wave in PV (odd harmonics a ninth and a third of the fundamental), a cycle
   brought in from outside is closer to a sine (the bicoherence sees only even harmonics, so
   a symmetric square wave has none);
-- hammerstein: ln(L_linear / L_valve), how much better a sticky valve than a linear one
-  explains PV from OP (`quantify.valve_against_linear`; the Hammerstein test reads it times
-  the samples as a likelihood ratio);
+- hammerstein: the Hammerstein test's statistic, samples x ln(L_linear / L_valve), how much
+  better a sticky valve than a linear one explains PV from OP (`quantify.valve_against_linear`;
+  the verdict's second condition, not a figure of the combined model);
 - spectral_phase: |angle| of OP against -PV at the cycle's frequency (the cross-spectrum's
   phase, pi/2 when OP is PV's integral, 0 when OP mirrors PV), Horch's idea read from the
   spectrum rather than from zero crossings.
@@ -83,4 +83,4 @@ def figures(op, y, period, regularity, correlation):
             "harmonics_op": harmonic_ratio(op_s, period),
             "harmonics_pv": harmonic_ratio(y_s, period),
             "spectral_phase": spectral_phase(op_s, y_s, period),
-            "hammerstein": quantify.valve_against_linear(op, y)[0]}
+            "hammerstein": quantify.valve_against_linear(op, y)}

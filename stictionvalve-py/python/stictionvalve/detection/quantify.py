@@ -111,11 +111,11 @@ class ProcessFit:
 
 
 def valve_against_linear(op, pv):
-    """(ln(L_linear / L_valve), samples): how much better PV is explained from OP through a
-    sticky valve than through a linear one, the Hammerstein test of Srinivasan, Rengaswamy,
-    Narasimhan and Miller (Ind. Eng. Chem. Res. 44, 2005, 6719-6728), read as a likelihood
-    ratio: samples x ln(L_linear / L_valve) is chi-squared with two degrees of freedom (S and J)
-    when the valve is linear. L is the output-error loss of `ProcessFit` over poles (the
+    """samples x ln(L_linear / L_valve) (nan when OP never moves): how much better PV is
+    explained from OP through a sticky valve than through a linear one, the Hammerstein test of
+    Srinivasan, Rengaswamy, Narasimhan and Miller (Ind. Eng. Chem. Res. 44, 2005, 6719-6728),
+    read as a likelihood ratio, chi-squared with two degrees of freedom (S and J) when the valve
+    is linear; samples are the residuals a loss averages. L is the output-error loss of `ProcessFit` over poles (the
     integrator too: the process type is not assumed) and dead times; L_valve the least over a
     grid of S (2-200 % of OP's range in the window, so OP's unit does not matter) and J / S.
     Stiction is a nonlinearity between OP and PV, so a cycle that the linear valve explains as
@@ -125,7 +125,7 @@ def valve_against_linear(op, pv):
     op = np.asarray(op, dtype=float)
     spread = float(np.ptp(op))
     if not spread > 0:
-        return math.nan, 0
+        return math.nan
     # OP mapped onto 25-75 % (the valve models clip at 0 and 100 %): the figure is the same
     # in any unit of OP.
     op = np.ascontiguousarray(25.0 + 50.0 * (op - np.min(op)) / spread)
@@ -137,8 +137,8 @@ def valve_against_linear(op, pv):
             mv, _ = _simulate(op, s * (1 + ratio) / 2, s * (1 - ratio) / 2, "revised", 1.0)
             valve = min(valve, processes.loss(mv))
     if not (linear > 0 and valve > 0):
-        return math.nan, processes.samples
-    return math.log(linear / valve), processes.samples
+        return math.nan
+    return processes.samples * math.log(linear / valve)
 
 
 def refine(op, pv, s_apparent, process):

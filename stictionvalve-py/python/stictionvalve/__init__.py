@@ -28,6 +28,13 @@ MODELS = tuple(model_names())
 # The process types fit_loop and detect read a record as.
 PROCESSES = ("self-regulating", "integrating")
 
+
+def checked_process(process, error=ValueError):
+    """`process` when it is one of PROCESSES or None, else `error` naming them."""
+    if process not in (None, *PROCESSES):
+        raise error(f"process = {process!r} must be one of {', '.join(PROCESSES)} or None")
+    return process
+
 # The fits and detect need the [fit] extra (scipy): imported when first used, so that
 # `simulate` needs numpy alone.
 _LAZY = {"ValveFit": "fit", "compare_models": "fit", "fit_valve": "fit", "LoopFit": "loop",

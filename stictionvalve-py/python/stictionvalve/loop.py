@@ -39,7 +39,7 @@ require("fit", "stictionvalve.fit_loop", ("scipy",))
 
 from scipy.signal import lfilter  # noqa: E402
 
-from . import PROCESSES, search
+from . import checked_process, search
 from ._native import simulate as _simulate
 from .fit import MIN_SAMPLES, FrictionBands
 
@@ -188,12 +188,6 @@ def controller_gain_sign(op, pv):
     return -1.0 if correlation > 0 else 1.0
 
 
-def _checked_process(process):
-    if process not in (None, *PROCESSES):
-        raise ValueError(f"process = {process!r} must be one of {', '.join(PROCESSES)} or None")
-    return process
-
-
 def fit_loop(op, pv, ts, model="revised", max_delay_seconds=None, grid=25, zooms=5, *,
              process=None, gain_sign=None):
     """S, J and the process of a closed loop from OP and PV sampled every `ts` s. `process`:
@@ -201,7 +195,7 @@ def fit_loop(op, pv, ts, model="revised", max_delay_seconds=None, grid=25, zooms
     opening the valve raises PV, -1 when it lowers it, None to take it from the record."""
     if not (np.isfinite(ts) and ts > 0):
         raise ValueError(f"ts = {ts} must be a finite number > 0")
-    _checked_process(process)
+    checked_process(process)
     op, pv = search.checked_record(op, pv, "pv", 10 * MIN_SAMPLES)
     max_delay = int(round((max_delay_seconds or 20 * ts) / ts))
     max_delay = max(1, min(max_delay, len(op) // 10))

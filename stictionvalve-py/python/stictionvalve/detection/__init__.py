@@ -22,7 +22,7 @@ import numpy as np
 from ..extras import require
 
 require("fit", "stictionvalve.detect", ("scipy",))
-from .. import PROCESSES
+from .. import checked_process
 from . import bicoherence, combine, features, horch, oscillation, quantify, shape
 from .record import Finding, UnusableRecord, prepare
 
@@ -133,9 +133,7 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
     known. `process` is "self-regulating", "integrating" or None (found from the record).
     Raises UnusableRecord (a ValueError) for input that is no record; everything else, down to
     a dead transmitter, is an answer."""
-    if process not in (None, *PROCESSES):
-        raise UnusableRecord(f"process = {process!r} must be one of {', '.join(PROCESSES)} or "
-                             "None")
+    checked_process(process, UnusableRecord)
     record = prepare(op, pv, ts, time=time, sp=sp, op_range=op_range, gaps=gaps)
     if record.cannot_tell:
         return Detection(None, math.nan, record.cannot_tell, quality=record.quality,

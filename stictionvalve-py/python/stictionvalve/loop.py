@@ -82,6 +82,7 @@ class LoopFit(FrictionBands):
     # allows (a loss above loss (1 + 6 / n): the 95 % level of a chi-square with two
     # parameters).
     determined: bool = False
+    samples: int = 0  # the prediction errors the losses average
 
     @property
     def time_constant_samples(self):
@@ -91,8 +92,6 @@ class LoopFit(FrictionBands):
     def gain(self):
         """PV units per % of MV (per sample for an integrating process)."""
         return self.b / (1 - self.a) if self.a < 1 else self.b
-
-    samples: int = 0  # the prediction errors the losses average
 
     @property
     def oscillates(self):
@@ -229,8 +228,8 @@ def fit_loop(op, pv, ts, model="revised", max_delay_seconds=None, grid=25, zooms
     best = fitted(s, j)
     linear = processes.fit(op).loss
     fit = LoopFit(fs=(s + j) / 2, fd=(s - j) / 2, a=best.a, b=best.b, delay=best.delay,
-                   loss=best.loss, linear_loss=linear, s_grid=values, j_grid=values,
-                   loss_grid=losses, c=best.c, noise=best.noise,
+                  loss=best.loss, linear_loss=linear, s_grid=values, j_grid=values,
+                  loss_grid=losses, c=best.c, noise=best.noise,
                   samples=len(op) - max_delay - 2,
                   process="integrating" if best.a >= 1.0 else "self-regulating")
     # A loop that stiction does not explain clearly better than a linear valve has no S to pin

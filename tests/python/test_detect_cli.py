@@ -162,3 +162,25 @@ def test_help_of_every_command_works(command):
     result = run(*command, "--help")
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("usage: stictionvalve")
+
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def example_run(tmp_path_factory):
+    """(command, printed) of python/detect_example.py, run once."""
+    sys.path.insert(0, str(ROOT / "python"))
+    try:
+        import detect_example
+    finally:
+        sys.path.pop(0)
+    return detect_example.run(tmp_path_factory.mktemp("example"))
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/python.md"])
+def test_the_pages_show_what_the_example_prints_today(page, example_run):
+    # The pages quote the example's run: a change to detect that moves a figure must move the
+    # pages too (the Hammerstein line once stayed 1.6 % stale).
+    command, printed = example_run
+    assert f"$ {command}\n{printed}" in (ROOT / page).read_text()

@@ -4,7 +4,7 @@ The apparent stiction of Choudhury et al. (2006), the width along OP of the elli
 PV against OP, both band-passed around the cycle (`bicoherence.apparent_stiction`), sets where
 S is looked for: 0.5-4 times it (the ellipse's width fell short of the true S by 1.1-4
 times on the benchmark's sticky records: a stick-slip cycle is no ellipse). Within that, S and
-J are the least loss of a Hammerstein fit on a grid (J over 0-1.5 S): the revised model
+J are the least loss of a Hammerstein fit on a grid (J over 0-S): the revised model
 (`simulate`) maps OP to MV for a trial (S, J); the process is fitted to PV as a simulation
 from MV, not as a one-step prediction, so measurement noise does not enter the regressors: for
 each pole a = exp(-1 / tau) on a grid of time constants (or a = 1, integrating) and each dead
@@ -14,9 +14,15 @@ pole in (0, 1) or the integrator, a dead time >= 0, the gain's sign as the recor
 The loss is the least mean squared residual over poles and dead times. The same fit, against a
 linear valve, is the Hammerstein test (`valve_against_linear`).
 
+J stops at S (fd = (S - J) / 2 >= 0, a kinetic friction that does not push the stem past OP):
+an overshooting valve (J > S, which the models allow) reads as J = S. With J allowed up to
+1.5 S, J came back 10 % too large in the median and 0.26 and 0.25 off (median relative error)
+on two development sets of sticky cycling records called sticky (seeds 4040 and 5050, 171 and
+166 records, the benchmark's artefact mix); up to S, 0.20 and 0.22, S unchanged (0.08, 0.10).
+
 Measured on the detector benchmark's 17 sticky records called sticky
 (`python/bench/detect_benchmark.py`, seed 2026, held out): S comes back with a median relative
-error of 0.11 and J of 0.33 (on the development seed 3033, 22 records: 0.11 and 0.24). Before
+error of 0.12 and J of 0.25 (0.11 and 0.33 with J up to 1.5 S). Before
 the correction for OP's unrecorded travel (`UNSEEN_TRAVEL`) S was 0.19 there; before the
 regressor was made causal J was 0.54 (with MV[k] in it, PV[k] was partly fitted by the
 controller's answer to it). Tried and worse here: fit_loop's prediction-error fit with its two
@@ -24,9 +30,10 @@ noise models (S 0.14, J 0.65: on these short, slowly sampled records the noise m
 slip jumps that a valve at the record's rate mistimes, and J collapses to 0 on four of 13),
 two-dimensional Hammerstein fits over S and J (S 0.42-0.83, J 0.45-0.91), two free taps of MV
 for a fractional dead time (they let the fit invert the PI controller: a linear model then
-explained a sticky loop's PV better than any valve), a fixed correction of J. Short of the
-issue's J target (0.25): the benchmark's valves follow five published models, and J is what
-they define most differently; integrating loops come back with S and J too small.
+explained a sticky loop's PV better than any valve), a fixed correction of J. J is the
+weakest figure: the benchmark's valves follow five published models, and J is what they define
+most differently (He's, which slips in small jumps while OP moves, comes back about 40 % small);
+integrating loops come back with J too small.
 """
 
 import math
@@ -44,7 +51,7 @@ MAX_DELAY = 10  # samples
 # the missing fraction, and the Hammerstein test called a linear loop sticky.
 DELAY_FRACTIONS = (0.0, 0.25, 0.5, 0.75)
 S_POINTS = 15
-J_POINTS = 16
+J_POINTS = 11  # 0, 0.1 S, ..., S
 # S is the fit's plus OP's mean travel in this many samples: chosen on the development records
 # (seed 3033, 21 sticky ones called sticky: S's median error 0.26 without, 0.11 with), checked
 # on the benchmark's held-out ones (seed 2026: 0.19 without, 0.13 with); J is left as fitted (no
@@ -143,12 +150,12 @@ def valve_against_linear(op, pv):
 
 def refine(op, pv, s_apparent, process):
     """(S, J) of the least loss on a grid of S over 0.5-4 times the apparent stiction and of J
-    over 0-1.5 S."""
+    over 0-S."""
     processes = ProcessFit(pv, process)
     op = np.ascontiguousarray(op, dtype=float)
     best = (math.inf, math.nan, math.nan)
     for s in s_apparent * np.geomspace(0.5, 4.0, S_POINTS):
-        for j in np.linspace(0.0, 1.5 * s, J_POINTS):
+        for j in np.linspace(0.0, s, J_POINTS):
             mv, _ = _simulate(op, (s + j) / 2, (s - j) / 2, "revised", 1.0)
             best = min(best, (processes.loss(mv), float(s), float(j)))
     return best[1], best[2]

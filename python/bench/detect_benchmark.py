@@ -51,10 +51,12 @@ class Case:
     seconds: float
 
 
-def draw_case(seed, index, samples):
-    """(kind, artefact, PlantRecord) of record `index`."""
+def draw_case(seed, index, samples, kind=None):
+    """(kind, artefact, PlantRecord) of record `index`; `kind` given, the record is of that
+    kind, with the rest drawn as for any record."""
     rng = np.random.default_rng(np.random.SeedSequence([seed, index, 2]))
-    kind = KINDS[int(rng.choice(len(KINDS), p=[p for _, p in KINDS]))][0]
+    drawn = KINDS[int(rng.choice(len(KINDS), p=[p for _, p in KINDS]))][0]
+    kind = kind or drawn
     every = int(rng.choice([1, 2, 5, 10, 10, 10, 30]))
     artefact = str(rng.choice(ARTEFACTS))
     options = dict(every=every, sp_steps=artefact == "sp_steps")

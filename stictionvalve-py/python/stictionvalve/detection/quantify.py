@@ -16,9 +16,10 @@ linear valve, is the Hammerstein test (`valve_against_linear`).
 
 J stops at S (fd = (S - J) / 2 >= 0, a kinetic friction that does not push the stem past OP):
 an overshooting valve (J > S, which the models allow) reads as J = S. With J allowed up to
-1.5 S, J came back 10 % too large in the median and 0.26 and 0.25 off (median relative error)
-on two development sets of sticky cycling records called sticky (seeds 4040 and 5050, 171 and
-166 records, the benchmark's artefact mix); up to S, 0.20 and 0.22, S unchanged (0.08, 0.10).
+1.5 S, J came back too large (median +1 % and +10 %) and 0.33 and 0.24 off (median relative
+error) on two development sets of sticky records called sticky
+(`python/bench/quantify_benchmark.py`, seeds 4040 and 5050, 187 and 185 records); up to S, 0.30
+and 0.17, S 0.11 on both (0.11 and 0.09 before).
 
 Measured on the detector benchmark's 17 sticky records called sticky
 (`python/bench/detect_benchmark.py`, seed 2026, held out): S comes back with a median relative

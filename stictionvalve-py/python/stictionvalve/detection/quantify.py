@@ -31,7 +31,10 @@ noise models (S 0.14, J 0.65: on these short, slowly sampled records the noise m
 slip jumps that a valve at the record's rate mistimes, and J collapses to 0 on four of 13),
 two-dimensional Hammerstein fits over S and J (S 0.42-0.83, J 0.45-0.91), two free taps of MV
 for a fractional dead time (they let the fit invert the PI controller: a linear model then
-explained a sticky loop's PV better than any valve), a fixed correction of J. J is the
+explained a sticky loop's PV better than any valve), a fixed correction of J; tried and no
+better: a bend in PV (a half cosine over the window, for the slow load the controller
+answers), which took J from 0.23 to 0.20 on seeds 4040 and 5050 together but left it at 0.19
+on a third (6060) and made the held-out benchmark's worse (0.25 to 0.28). J is the
 weakest figure: the benchmark's valves follow five published models, and J is what they define
 most differently (He's, which slips in small jumps while OP moves, comes back about 40 % small);
 integrating loops come back with J too small.

@@ -8,7 +8,8 @@ quantisation, slow sampling, cascade set points, set-point steps) drawn with a s
 own (TRAINING_SEED), so the benchmark's records (its own seed) are held out. A record is a
 positive when its valve sticks and its noise-free PV cycles (a sticky valve that does not cycle
 shows nothing to learn from), a negative when its valve is linear; only records that pass the
-detector's oscillation test are used, as only those reach the model. L2-regularised logistic regression on standardised figures.
+detector's oscillation test are used, as only those reach the model. L2-regularised logistic
+regression on standardised figures.
 
 Run: python python/bench/train_combined.py [RECORDS]
 """

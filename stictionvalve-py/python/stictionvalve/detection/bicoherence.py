@@ -8,10 +8,11 @@ The squared bicoherence of the control error is estimated by the direct method (
 NFFT samples, half overlapping, Hann window). A linear loop driven by Gaussian noise has
 bicoherence near zero everywhere; a limit cycle from a sticky valve couples the cycle's
 harmonics in phase. NGI compares bic^2 with its 95 % level for a Gaussian signal
-(chi^2_2 / 2K for K segments; see `indices` for the form used here): > 0 non-Gaussian. NLI = max(bic^2) - (mean + 2 sd) of bic^2:
-> NLI_THRESHOLD non-linear (a peak above the rest: the cycle's harmonics coupled). An oscillating loop whose
-bicoherence peaks (NLI > NLI_THRESHOLD: the paper's 0.01 is for records of thousands of
-samples; a short record's estimate scatters more) is read as non-linear, and so sticky.
+(chi^2_2 / 2K for K segments; see `indices` for the form used here): > 0 non-Gaussian.
+NLI = max(bic^2) - (mean + 2 sd) of bic^2: > NLI_THRESHOLD non-linear (a peak above the rest:
+the cycle's harmonics coupled). An oscillating loop whose bicoherence peaks (NLI >
+NLI_THRESHOLD: the paper's 0.01 is for records of thousands of samples; a short record's
+estimate scatters more) is read as non-linear, and so sticky.
 
 Apparent stiction: an ellipse fitted (Fitzgibbon, Pilu and Fisher's direct least squares) to PV
 against OP, both band-passed around the cycle; its chord along OP through its centre,

@@ -34,10 +34,13 @@ for a fractional dead time (they let the fit invert the PI controller: a linear 
 explained a sticky loop's PV better than any valve), a fixed correction of J; tried and no
 better: a bend in PV (a half cosine over the window, for the slow load the controller
 answers), which took J from 0.23 to 0.20 on seeds 4040 and 5050 together but left it at 0.19
-on a third (6060) and made the held-out benchmark's worse (0.25 to 0.28). J is the
-weakest figure: the benchmark's valves follow five published models, and J is what they define
-most differently (He's, which slips in small jumps while OP moves, comes back about 40 % small);
-integrating loops come back with J too small.
+on a third (6060) and made the held-out benchmark's worse (0.25 to 0.28); fitting each of the
+five published models and keeping the least loss (J 0.22 against 0.23 on seeds 4040 and 5050:
+the fit picks the valve's own model no more often than chance, and with the valve's own model
+J is 0.26, as a model stepped at the record's rate is not the valve stepped every second).
+J is the weakest figure: the benchmark's valves follow five published models, and J is what
+they define most differently (He's, which slips in small jumps while OP moves, comes back about
+40 % small); integrating loops come back with J too small.
 """
 
 import math
@@ -126,12 +129,13 @@ def valve_against_linear(op, pv):
     explained from OP through a sticky valve than through a linear one, the Hammerstein test of
     Srinivasan, Rengaswamy, Narasimhan and Miller (Ind. Eng. Chem. Res. 44, 2005, 6719-6728),
     read as a likelihood ratio, chi-squared with two degrees of freedom (S and J) when the valve
-    is linear; samples are the residuals a loss averages. L is the output-error loss of `ProcessFit` over poles (the
-    integrator too: the process type is not assumed) and dead times; L_valve the least over a
-    grid of S (2-200 % of OP's range in the window, so OP's unit does not matter) and J / S.
-    Stiction is a nonlinearity between OP and PV, so a cycle that the linear valve explains as
-    well (aggressive tuning) is not stiction's; an oscillating load can also be fitted better
-    by a valve (its dead band delays OP's answer), so the test is necessary, not sufficient.
+    is linear; samples are the residuals a loss averages. L is the output-error loss of
+    `ProcessFit` over poles (the integrator too: the process type is not assumed) and dead
+    times; L_valve the least over a grid of S (2-200 % of OP's range in the window, so OP's
+    unit does not matter) and J / S. Stiction is a nonlinearity between OP and PV, so a cycle
+    that the linear valve explains as well (aggressive tuning) is not stiction's; an
+    oscillating load can also be fitted better by a valve (its dead band delays OP's answer),
+    so the test is necessary, not sufficient.
     """
     op = np.asarray(op, dtype=float)
     spread = float(np.ptp(op))

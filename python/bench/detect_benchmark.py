@@ -136,6 +136,10 @@ def _fmt(value):
     return "n/a" if not math.isfinite(value) else f"{value:.2f}"
 
 
+def _share(value):
+    return "n/a" if not math.isfinite(value) else f"{value:.0%}"
+
+
 def method_table(cases):
     rows = ["| verdict | accuracy | precision | recall | records |", "|---|---|---|---|---|"]
     for name in ("combined", *METHODS):
@@ -174,7 +178,8 @@ def band_table(cases):
 def targets(cases):
     """The issue's synthetic targets, measured: (detected share of cycling sticky records,
     called-sticky share of stiction-free ones, median |S error| / S and |J error| / J where
-    the verdict is True, median seconds a record)."""
+    the verdict is True and how often the truth lies in S_range and J_range, median seconds a
+    record)."""
     cycling = [c for c in cases if c.sticky and c.oscillates]
     # Of those, the ones whose cycle the record samples MIN_PERIOD_SAMPLES times or more (the
     # rest "cannot tell": a shape of fewer samples is not read).
@@ -185,6 +190,8 @@ def targets(cases):
             and math.isfinite(c.detection.S)]
     s_error = [abs(c.detection.S - c.S) / c.S for c in hits]
     j_error = [abs(c.detection.J - c.J) / c.J for c in hits]
+    s_inside = [c.detection.S_range[0] <= c.S <= c.detection.S_range[1] for c in hits]
+    j_inside = [c.detection.J_range[0] <= c.J <= c.detection.J_range[1] for c in hits]
     return {
         "detected": np.mean([c.detection.stiction is True for c in cycling]) if cycling else
         math.nan,
@@ -194,6 +201,8 @@ def targets(cases):
         math.nan,
         "s_error": float(np.median(s_error)) if s_error else math.nan,
         "j_error": float(np.median(j_error)) if j_error else math.nan,
+        "s_inside": float(np.mean(s_inside)) if s_inside else math.nan,
+        "j_inside": float(np.mean(j_inside)) if j_inside else math.nan,
         "seconds": float(np.median([c.seconds for c in cases])),
         "seconds_sticky": float(np.median([c.seconds for c in cases
                                            if c.detection.stiction is True] or [math.nan])),
@@ -256,7 +265,9 @@ def section(out_dir, count=240):
         f"{measured['false_alarms']:.1%} of the {free} stiction-free records are (target at "
         f"most 5 %); where the verdict is True ({hits} records) S comes back with a median "
         f"relative error of {_fmt(measured['s_error'])} (target 0.10) and J "
-        f"{_fmt(measured['j_error'])} (target 0.25); `detect` takes "
+        f"{_fmt(measured['j_error'])} (target 0.25), and the true S lies in `S_range` on "
+        f"{_share(measured['s_inside'])} of them, the true J in `J_range` on "
+        f"{_share(measured['j_inside'])}; `detect` takes "
         f"{measured['seconds']:.2f} s a record (median; {_fmt(measured['seconds_sticky'])} s "
         "where it quantifies S and J) on this machine.",
         "Each method against the truth, on the records a verdict is asked of (sticky ones "

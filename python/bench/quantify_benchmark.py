@@ -1,9 +1,9 @@
 """How close S and J come: `detect` on sticky records only, the detector benchmark's recipe
 (`detect_benchmark.draw_case` with every record sticky: S log-uniform 0.5-10 %, J / S 0.2-1,
 sampled every 1-60 s, one artefact each), scored where PV cycles and the verdict is True: the
-median relative error of S and J, overall, by valve model and by process. The detector
-benchmark's own S and J figures rest on the 17-20 sticky records of its mix that cycle; this
-gives a few hundred. Development seeds (4040, 5050), not the benchmark's held-out 2026:
+median relative error of S and J, overall, by valve model and by process, and how often the
+true S and J lie in `detect`'s S_range and J_range. The detector benchmark's own S and J
+figures rest on the 17-20 sticky records of its mix that cycle; this gives a few hundred. Development seeds (4040, 5050), not the benchmark's held-out 2026:
 python python/bench/quantify_benchmark.py [RECORDS] [SEED]."""
 
 import math
@@ -15,7 +15,8 @@ from stictionvalve.detection import detect, oscillation
 
 
 def errors(count, seed, samples=751):
-    """[(model, process, relative S error, relative J error)] of the records called sticky."""
+    """[(model, process, relative S error, relative J error, true S in S_range, true J in
+    J_range, S_range's high / low)] of the records called sticky."""
     rows = []
     for index in range(count):
         _, _, record = draw_case(seed, index, samples, kind="sticky")
@@ -24,14 +25,16 @@ def errors(count, seed, samples=751):
         found = detect(record.op, record.pv, time=record.time)
         if found.stiction is True and math.isfinite(found.S):
             spec = record.spec
+            (s_low, s_high), (j_low, j_high) = found.S_range, found.J_range
             rows.append((spec.model, spec.process, (found.S - spec.S) / spec.S,
-                         (found.J - spec.J) / spec.J))
+                         (found.J - spec.J) / spec.J, s_low <= spec.S <= s_high,
+                         j_low <= spec.J <= j_high, s_high / s_low))
     return rows
 
 
 def table(rows):
-    lines = ["| records | n | S median abs | S median | J median abs | J median |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| records | n | S median abs | S median | J median abs | J median | S in range | "
+             "J in range | S range high / low |", "|---|---|---|---|---|---|---|---|---|"]
     groups = [("all", rows)]
     for key in sorted({r[0] for r in rows}) + ["fopdt", "integrating"]:
         groups.append((key, [r for r in rows if key in r[:2]]))
@@ -39,8 +42,11 @@ def table(rows):
         if not part:
             continue
         s, j = np.array([r[2] for r in part]), np.array([r[3] for r in part])
+        inside_s, inside_j = np.mean([r[4] for r in part]), np.mean([r[5] for r in part])
+        width = np.median([r[6] for r in part])
         lines.append(f"| {name} | {len(part)} | {np.median(abs(s)):.2f} | {np.median(s):+.2f} | "
-                     f"{np.median(abs(j)):.2f} | {np.median(j):+.2f} |")
+                     f"{np.median(abs(j)):.2f} | {np.median(j):+.2f} | {inside_s:.0%} | "
+                     f"{inside_j:.0%} | {width:.2f} |")
     return "\n".join(lines)
 
 

@@ -54,7 +54,11 @@ def test_a_sticky_valves_limit_cycle_is_called_sticky():
     assert {m.name for m in found.methods} >= {"horch_ccf", "curve_fitting", "bicoherence"}
     # S = 4.5 % here: the quantifier gets within a third (its benchmark error is larger).
     assert 3.0 < found.S < 6.0, found.S
-    assert 0 <= found.J <= 1.5 * found.S
+    assert 0 <= found.J <= found.S
+    # The ranges hold the estimates (the truth only about nine records in ten: not asserted
+    # on one).
+    assert 0 < found.S_range[0] <= found.S <= found.S_range[1], found.S_range
+    assert 0 <= found.J_range[0] <= found.J <= found.J_range[1], found.J_range
 
 
 def test_an_outside_oscillation_through_a_linear_valve_is_not_stiction():

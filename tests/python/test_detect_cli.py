@@ -58,6 +58,8 @@ def test_detect_json_is_the_detection(export):
     found = json.loads(result.stdout)
     assert found["stiction"] is True and 0 <= found["score"] <= 1
     assert found["S"] > 0 and found["J"] >= 0
+    assert found["S_range"][0] <= found["S"] <= found["S_range"][1]
+    assert found["J_range"][0] <= found["J"] <= found["J_range"][1]
 
 
 def test_a_figure_that_cannot_be_written_leaves_the_verdict(export, tmp_path):

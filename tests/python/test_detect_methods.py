@@ -213,28 +213,39 @@ def _revised_valve(op, stick, slip):
     return np.array(out)
 
 
-def _refined(slip):
-    """(S, J) that quantify.refine finds for a revised valve of S = 3 and J = `slip` on a
-    triangle OP of 8 % peak to peak through a first-order process."""
+def _refined(slip, noise=0.02):
+    """(S, J, S range, J range) that quantify.refine finds for a revised valve of S = 3 and
+    J = `slip` on a triangle OP of 8 % peak to peak through a first-order process."""
     rng = np.random.default_rng(11)
     op = 50 + 4 * (2 / math.pi) * np.arcsin(np.sin(2 * math.pi * T[:750] / 40))
     # A time constant of 4 samples, one of the fit's, and the process at rest at the start (MV
     # about 50 % from it), so the true valve fits all but the noise.
     pv = _first_order(_revised_valve(op, 3.0, slip) - 50, pole=math.exp(-1 / 4))
-    pv = pv + rng.normal(0, 0.02, op.size)
+    pv = pv + rng.normal(0, noise, op.size)
     # The S grid is 0.5-4 times the apparent stiction in 15 geometric steps (of 16 %): its
     # eighth point is 3.0 here.
     return quantify.refine(op, pv, 3.0 / (0.5 * 8 ** 0.5), "fopdt")
 
 
 def test_the_hammerstein_fit_finds_the_valve_that_made_the_record():
-    stick, slip = _refined(1.5)
+    stick, slip, stick_range, slip_range = _refined(1.5)
     assert stick == pytest.approx(3.0, rel=1e-9)
     assert slip == pytest.approx(1.5, rel=1e-9)  # J runs over 0-S in tenths of S
+    # Nearly noise-free, only the grid's own point and its half steps are near the best.
+    assert stick_range[0] < 3.0 < stick_range[1] and stick_range[1] / stick_range[0] < 1.4
+    assert slip_range[0] < 1.5 < slip_range[1] and slip_range[1] - slip_range[0] < 0.8
+
+
+def test_the_ranges_of_s_and_j_widen_with_the_noise():
+    _, _, quiet_s, quiet_j = _refined(1.5, noise=0.02)
+    _, _, noisy_s, noisy_j = _refined(1.5, noise=0.6)
+    assert noisy_s[1] / noisy_s[0] > quiet_s[1] / quiet_s[0]
+    assert noisy_j[1] - noisy_j[0] > quiet_j[1] - quiet_j[0]
+    assert noisy_s[0] <= 3.0 <= noisy_s[1] and noisy_j[0] <= 1.5 <= noisy_j[1]
 
 
 def test_an_overshooting_valve_is_read_with_j_equal_to_s():
     # J = 4.5 > S = 3 (fd < 0): the fit's J stops at S, and S comes within a step of the truth.
-    stick, slip = _refined(4.5)
+    stick, slip, _, _ = _refined(4.5)
     assert slip == pytest.approx(stick, rel=1e-9)
     assert 3.0 / 1.17 < stick < 3.0 * 1.17

@@ -57,6 +57,10 @@ class Detection:
     quality: list = field(default_factory=list)
     S: float = math.nan  # noqa: N815 (the literature's names)
     J: float = math.nan  # noqa: N815
+    # (low, high) of S and J whose fit is near the best (`quantify.INTERVAL_LR`): the true
+    # values fell inside on about nine development records in ten.
+    S_range: tuple = (math.nan, math.nan)  # noqa: N815
+    J_range: tuple = (math.nan, math.nan)  # noqa: N815
     process: str = None
     period: float = math.nan  # s, of the cycle analysed
     cycle: dict = field(default_factory=dict)  # the oscillation test's figures
@@ -68,7 +72,9 @@ class Detection:
 
     def as_dict(self):
         return {"stiction": self.stiction, "score": _plain(self.score), "reason": self.reason,
-                "S": _plain(self.S), "J": _plain(self.J), "process": self.process,
+                "S": _plain(self.S), "J": _plain(self.J),
+                "S_range": [_plain(v) for v in self.S_range],
+                "J_range": [_plain(v) for v in self.J_range], "process": self.process,
                 "period_s": _plain(self.period), "cycle": {k: _plain(v) if isinstance(v, float)
                                                            else v for k, v in self.cycle.items()},
                 "window": self.window, "ts": _plain(self.ts),
@@ -190,7 +196,8 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
     found.append(Method("apparent_stiction", None, ellipse, "the PV-OP ellipse's width along "
                         "OP (OP units)", bicoherence.REFERENCE_ELLIPSE))
     if stiction and quantify_friction and record.op_in_percent:
-        detection.S, detection.J = quantify.friction(op_w, y_w, process, cycle.period)
+        (detection.S, detection.J, detection.S_range,
+         detection.J_range) = quantify.friction(op_w, y_w, process, cycle.period)
     return detection
 
 

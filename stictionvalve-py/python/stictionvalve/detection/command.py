@@ -40,12 +40,18 @@ def _number(value, unit=""):
     return "n/a" if value is None or not math.isfinite(value) else f"{value:.4g}{unit}"
 
 
+def _span(pair):
+    low, high = pair
+    return f"{_number(low)}-{_number(high)}"
+
+
 def report_lines(found):
     verdict = {True: "sticky", False: "not sticky", None: "cannot tell"}[found.stiction]
     lines = [f"verdict: {verdict} (score {_number(found.score)}): {found.reason}"]
     if found.stiction:
-        lines.append(f"S = {_number(found.S, ' %')}, J = {_number(found.J, ' %')} "
-                     "(% of travel)")
+        lines.append(f"S = {_number(found.S, ' %')} ({_span(found.S_range)}), "
+                     f"J = {_number(found.J, ' %')} ({_span(found.J_range)}) (% of travel; "
+                     "the ranges held the true S and J on about 9 in 10 development records)")
     if found.process:
         lines.append(f"process: {found.process}; cycle period {_number(found.period, ' s')}; "
                      f"samples {found.window[0]}-{found.window[1]} at {found.ts:g} s")

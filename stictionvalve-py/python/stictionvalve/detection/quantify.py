@@ -12,7 +12,8 @@ time d + f (whole and fractional samples), x = MV filtered by 1 / (1 - a q^-1) a
 d + f, and PV = K x + c by least squares. The process is physical by construction (a stable
 pole in (0, 1) or the integrator, a dead time >= 0, the gain's sign as the record gives it).
 The loss is the least mean squared residual over poles and dead times. The same fit, against a
-linear valve, is the Hammerstein test (`valve_against_linear`).
+linear valve, is the Hammerstein test (`valve_against_linear`). How sure S and J are is the span
+of the grid points whose loss is near the least (`INTERVAL_LR`): the ranges of `refine`.
 
 J stops at S (fd = (S - J) / 2 >= 0, a kinetic friction that does not push the stem past OP):
 an overshooting valve (J > S, which the models allow) reads as J = S. With J allowed up to
@@ -64,6 +65,12 @@ J_POINTS = 11  # 0, 0.1 S, ..., S
 # on the benchmark's held-out ones (seed 2026: 0.19 without, 0.13 with); J is left as fitted (no
 # such term helped it on either).
 UNSEEN_TRAVEL = 1.5
+# How far from the least loss a grid point may be and still lie in S's and J's ranges, in
+# samples x ln(L / L_least). A chi-squared with two degrees of freedom would say 6, but the
+# residuals are a slow load, not white noise: at 6, the true S fell in the range on 47 % of the
+# development records, the true J on 33 %. Chosen so about nine in ten fall inside (seeds 4040
+# and 5050, `python/bench/quantify_benchmark.py`), checked on seed 6060.
+INTERVAL_LR = 400.0
 REFERENCE_HAMMERSTEIN = ("Srinivasan, Rengaswamy, Narasimhan, Miller, Ind. Eng. Chem. Res. 44 "
                          "(2005) 6719-6728")
 # The Hammerstein test's grid: S as a share of OP's range, and J / S.
@@ -157,28 +164,40 @@ def valve_against_linear(op, pv):
 
 
 def refine(op, pv, s_apparent, process):
-    """(S, J) of the least loss on a grid of S over 0.5-4 times the apparent stiction and of J
-    over 0-S."""
+    """(S, J, S range, J range): the least loss on a grid of S over 0.5-4 times the apparent
+    stiction and of J over 0-S, and the span of the grid points whose loss is within
+    INTERVAL_LR of it (samples x ln(L / L_least)), widened by half a grid step each way."""
     processes = ProcessFit(pv, process)
     op = np.ascontiguousarray(op, dtype=float)
-    best = (math.inf, math.nan, math.nan)
-    for s in s_apparent * np.geomspace(0.5, 4.0, S_POINTS):
+    stick_grid = s_apparent * np.geomspace(0.5, 4.0, S_POINTS)
+    points = []
+    for s in stick_grid:
         for j in np.linspace(0.0, s, J_POINTS):
             mv, _ = _simulate(op, (s + j) / 2, (s - j) / 2, "revised", 1.0)
-            best = min(best, (processes.loss(mv), float(s), float(j)))
-    return best[1], best[2]
+            points.append((processes.loss(mv), float(s), float(j)))
+    least, stick, slip = min(points)
+    near = [(s, j) for loss, s, j in points
+            if least > 0 and processes.samples * math.log(loss / least) <= INTERVAL_LR]
+    near = near or [(stick, slip)]
+    half_step = math.sqrt(stick_grid[1] / stick_grid[0])
+    sticks = [s for s, _ in near]
+    j_step = max(sticks) / (J_POINTS - 1) / 2
+    return (stick, slip, (min(sticks) / half_step, max(sticks) * half_step),
+            (max(min(j for _, j in near) - j_step, 0.0), max(j for _, j in near) + j_step))
 
 
 def friction(op, pv, process, period):
-    """(S, J) in % of travel of the window (op in %, pv, the cycle's period in samples), or
-    (nan, nan) when no ellipse fits."""
+    """(S, J, S range, J range) in % of travel of the window (op in %, pv, the cycle's period
+    in samples), or nan when no ellipse fits."""
     s = bicoherence.apparent_stiction(oscillation.band_passed(op, period),
                                       oscillation.band_passed(pv, period))
     if not (math.isfinite(s) and s > 0):
-        return math.nan, math.nan
-    stick, slip = refine(op, pv, s, process)
+        return math.nan, math.nan, (math.nan, math.nan), (math.nan, math.nan)
+    stick, slip, stick_range, slip_range = refine(op, pv, s, process)
     # The fitted valve turns and slips only where OP was recorded; the real one where OP went
     # between two records, further by about a sample's travel at each end of the band (the
     # controller's answer to a slip turns OP back within a sample). At the true S the valve
     # simulated on a 10 s record's OP slipped 3 times where the real one slipped 89.
-    return stick + UNSEEN_TRAVEL * float(np.mean(np.abs(np.diff(op)))), slip
+    unseen = UNSEEN_TRAVEL * float(np.mean(np.abs(np.diff(op))))
+    return (stick + unseen, slip, (stick_range[0] + unseen, stick_range[1] + unseen),
+            slip_range)

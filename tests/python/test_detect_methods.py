@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from isa import reference
 from stictionvalve.detection import bicoherence, combine, horch, oscillation, quantify, shape
 
 T = np.arange(3000.0)
@@ -192,27 +193,6 @@ def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():
     assert fit.loss(mv) == pytest.approx(best, rel=1e-9)
 
 
-def _revised_valve(op, stick, slip):
-    """The revised model of SPEC section 2 (fs = (S + J) / 2, fd = (S - J) / 2), written out
-    here from the spec, not from the crate."""
-    fs, fd = (stick + slip) / 2, (stick - slip) / 2
-    x, cum, slipping, d_prev, u_prev, out = op[0], 0.0, False, 0.0, op[0], []
-    for u in op:
-        du = u - u_prev
-        d = float(np.sign(du))
-        cum += du
-        if slipping and d * d_prev > 0:
-            x, cum = u - d * fd, d * fd
-        elif abs(cum) > fs:
-            sign = float(np.sign(cum))
-            x, cum, slipping = u - sign * fd, sign * fd, True
-        else:
-            slipping = False
-        out.append(x)
-        u_prev, d_prev = u, d
-    return np.array(out)
-
-
 def _refined(slip, noise=0.02):
     """(S, J, S range, J range) that quantify.refine finds for a revised valve of S = 3 and
     J = `slip` on a triangle OP of 8 % peak to peak through a first-order process."""
@@ -220,7 +200,9 @@ def _refined(slip, noise=0.02):
     op = 50 + 4 * (2 / math.pi) * np.arcsin(np.sin(2 * math.pi * T[:750] / 40))
     # A time constant of 4 samples, one of the fit's, and the process at rest at the start (MV
     # about 50 % from it), so the true valve fits all but the noise.
-    pv = _first_order(_revised_valve(op, 3.0, slip) - 50, pole=math.exp(-1 / 4))
+    # The revised valve as SPEC section 2 writes it (python/isa/reference.py, not the crate).
+    mv = np.array(reference.revised(op, (3.0 + slip) / 2, (3.0 - slip) / 2))
+    pv = _first_order(mv - 50, pole=math.exp(-1 / 4))
     pv = pv + rng.normal(0, noise, op.size)
     # The S grid is 0.5-4 times the apparent stiction in 15 geometric steps (of 16 %): its
     # eighth point is 3.0 here.

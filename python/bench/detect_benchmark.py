@@ -175,6 +175,14 @@ def band_table(cases):
     return "\n".join(rows)
 
 
+def against_truth(detection, stick, slip):
+    """(relative S error, relative J error, signed; whether the true S lies in S_range, the
+    true J in J_range) of a detection whose valve had S = stick and J = slip."""
+    return ((detection.S - stick) / stick, (detection.J - slip) / slip,
+            detection.S_range[0] <= stick <= detection.S_range[1],
+            detection.J_range[0] <= slip <= detection.J_range[1])
+
+
 def targets(cases):
     """The issue's synthetic targets, measured: (detected share of cycling sticky records,
     called-sticky share of stiction-free ones, median |S error| / S and |J error| / J where
@@ -188,10 +196,11 @@ def targets(cases):
     free = [c for c in cases if not c.sticky]
     hits = [c for c in cases if c.sticky and c.detection.stiction is True
             and math.isfinite(c.detection.S)]
-    s_error = [abs(c.detection.S - c.S) / c.S for c in hits]
-    j_error = [abs(c.detection.J - c.J) / c.J for c in hits]
-    s_inside = [c.detection.S_range[0] <= c.S <= c.detection.S_range[1] for c in hits]
-    j_inside = [c.detection.J_range[0] <= c.J <= c.detection.J_range[1] for c in hits]
+    against = [against_truth(c.detection, c.S, c.J) for c in hits]
+    s_error = [abs(a[0]) for a in against]
+    j_error = [abs(a[1]) for a in against]
+    s_inside = [a[2] for a in against]
+    j_inside = [a[3] for a in against]
     return {
         "detected": np.mean([c.detection.stiction is True for c in cycling]) if cycling else
         math.nan,

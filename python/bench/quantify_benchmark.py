@@ -3,14 +3,15 @@
 sampled every 1-60 s, one artefact each), scored where PV cycles and the verdict is True: the
 median relative error of S and J, overall, by valve model and by process, and how often the
 true S and J lie in `detect`'s S_range and J_range. The detector benchmark's own S and J
-figures rest on the 17-20 sticky records of its mix that cycle; this gives a few hundred. Development seeds (4040, 5050), not the benchmark's held-out 2026:
+figures rest on the 17-20 sticky records of its mix that cycle; this gives a few hundred.
+Development seeds (4040, 5050, 6060), not the benchmark's held-out 2026:
 python python/bench/quantify_benchmark.py [RECORDS] [SEED]."""
 
 import math
 import sys
 
 import numpy as np
-from detect_benchmark import draw_case
+from detect_benchmark import against_truth, draw_case
 from stictionvalve.detection import detect, oscillation
 
 
@@ -25,10 +26,8 @@ def errors(count, seed, samples=751):
         found = detect(record.op, record.pv, time=record.time)
         if found.stiction is True and math.isfinite(found.S):
             spec = record.spec
-            (s_low, s_high), (j_low, j_high) = found.S_range, found.J_range
-            rows.append((spec.model, spec.process, (found.S - spec.S) / spec.S,
-                         (found.J - spec.J) / spec.J, s_low <= spec.S <= s_high,
-                         j_low <= spec.J <= j_high, s_high / s_low))
+            rows.append((spec.model, spec.process, *against_truth(found, spec.S, spec.J),
+                         found.S_range[1] / found.S_range[0]))
     return rows
 
 

@@ -176,14 +176,16 @@ def refine(op, pv, s_apparent, process):
             mv, _ = _simulate(op, (s + j) / 2, (s - j) / 2, "revised", 1.0)
             points.append((processes.loss(mv), float(s), float(j)))
     least, stick, slip = min(points)
-    near = [(s, j) for loss, s, j in points
-            if least > 0 and processes.samples * math.log(loss / least) <= INTERVAL_LR]
-    near = near or [(stick, slip)]
-    half_step = math.sqrt(stick_grid[1] / stick_grid[0])
-    sticks = [s for s, _ in near]
-    j_step = max(sticks) / (J_POINTS - 1) / 2
+    # The best point is always near itself; a loss of 0 (a record the grid fits exactly) has
+    # no ratio, and only that point.
+    near = ([(s, j) for loss, s, j in points
+             if processes.samples * math.log(loss / least) <= INTERVAL_LR]
+            if least > 0 else [(stick, slip)])
+    sticks, slips = [s for s, _ in near], [j for _, j in near]
+    half_step = math.sqrt(stick_grid[1] / stick_grid[0])  # of the geometric S grid
+    half_j_step = max(sticks) / (J_POINTS - 1) / 2
     return (stick, slip, (min(sticks) / half_step, max(sticks) * half_step),
-            (max(min(j for _, j in near) - j_step, 0.0), max(j for _, j in near) + j_step))
+            (max(min(slips) - half_j_step, 0.0), max(slips) + half_j_step))
 
 
 def friction(op, pv, process, period):

@@ -85,6 +85,8 @@ def _files(folder):
     text.loc[123, "pv"] = "abc"
     cases["text cell"] = folder / "text.csv"
     text.to_csv(cases["text cell"], index=False)
+    cases["text column"] = folder / "text_column.csv"
+    good.assign(pv="FIC101.PV").to_csv(cases["text column"], index=False)
     cases["bool column"] = folder / "bool.parquet"
     good.assign(op=good.op > 50).to_parquet(cases["bool column"])
     cases["duplicated column"] = folder / "duplicated.csv"
@@ -105,6 +107,7 @@ def _files(folder):
 EXPECTED = {
     "folder": "is a folder", "empty": "empty", "header only": "no rows",
     "text cell": "row 125 of the file: 'abc' is not a number",
+    "text column": "row 2 of the file: 'FIC101.PV' is not a number",
     "bool column": "true/false", "duplicated column": "more than once",
     "text named parquet": "not a readable Parquet file",
     "backwards time": "time goes backwards at sample 200", "short": "at least 100",
@@ -116,7 +119,10 @@ EXPECTED = {
 @pytest.mark.parametrize("case", sorted(EXPECTED))
 def test_unusable_files_get_exit_2_and_one_line_naming_the_file(tmp_path, case, command):
     path = _files(tmp_path)[case]
-    result = run(command, path, "--op", "op", "--pv", "pv", "--time", "t")
+    # detect reads a lone text cell as a historian's status, a gap (tested below), unless
+    # gaps are refused.
+    refuse = ["--gaps", "refuse"] if command == "detect" and case == "text cell" else []
+    result = run(command, path, "--op", "op", "--pv", "pv", "--time", "t", *refuse)
     assert result.returncode == 2, (result.stdout, result.stderr)
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1, result.stderr
@@ -124,6 +130,61 @@ def test_unusable_files_get_exit_2_and_one_line_naming_the_file(tmp_path, case, 
     assert EXPECTED[case] in lines[0], lines[0]
     if case not in ("backwards time", "short"):
         assert path.name in lines[0]
+
+
+def _historian_export(path, separator, decimal, stamp_format, start, sep_line=False):
+    """A sticky loop at 1 s written as a historian of some locale exports it, across midnight,
+    with status texts among the numbers: (path, op, pv) with the texts' samples NaN."""
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=1200)
+    stamps = pd.Timestamp(start) + pd.to_timedelta(np.arange(len(op)), unit="s")
+    # The arrays as the file holds them, to four decimals.
+    op, pv = (np.array([float(f"{v:.4f}") for v in signal]) for signal in (op, pv))
+    cells = [[f"{v:.4f}".replace(".", decimal) for v in signal] for signal in (op, pv)]
+    for signal, cell, row, text in ((op, cells[0], 100, "I/O Timeout"),
+                                    (pv, cells[1], 300, "Bad Input"),
+                                    (pv, cells[1], 301, "Bad Input")):
+        cell[row], signal[row] = text, np.nan
+    lines = ([f"sep={separator}"] if sep_line else []) + [separator.join(("Time", "OP", "PV"))]
+    lines += [separator.join((f"{t:{stamp_format}}", a, b))
+              for t, a, b in zip(stamps, *cells)]
+    path.write_text("\n".join(lines) + "\n")
+    return path, op, pv
+
+
+@pytest.mark.parametrize("separator,decimal,stamp_format,start,sep_line", [
+    # A German export, Excel's "sep=;" line first; 05.12 to 06.12 read month-first would be 12
+    # May to 12 June.
+    (";", ",", "%d.%m.%Y %H:%M:%S", "2026-12-05 23:55", True),
+    ("\t", ".", "%Y-%m-%d %H:%M:%S", "2026-12-05 23:55", False),
+    # Day-first with slashes: 13/12 is no month-first date.
+    (",", ".", "%d/%m/%Y %H:%M:%S", "2026-12-13 23:55", False),
+])
+def test_a_historian_export_is_read_as_its_locale_wrote_it(tmp_path, separator, decimal,
+                                                           stamp_format, start, sep_line):
+    from stictionvalve import detect
+
+    path, op, pv = _historian_export(tmp_path / "export.csv", separator, decimal, stamp_format,
+                                     start, sep_line)
+    result = run("detect", path, "--op", "OP", "--pv", "PV", "--time", "Time", "--json")
+    assert result.returncode == 0, result.stderr
+    found = json.loads(result.stdout)
+    # The numbers, the stamps (1 s apart over midnight: a month-first reading of 13.12 and
+    # 14.12 would refuse them or jump) and the gaps are read as written: the command's answer is
+    # the function's on the arrays.
+    expected = detect(op, pv, 1.0)
+    assert found["ts"] == 1.0 and found["score"] == pytest.approx(expected.score, abs=1e-12)
+    assert found["S"] == pytest.approx(expected.S, abs=1e-12)
+    notes = [q["note"] for q in found["quality"]]
+    first_row = 2 + sep_line  # the file's line of sample 0: after the header (and sep line)
+    assert any("'I/O Timeout' x1 (first at row " + str(100 + first_row) in n for n in notes)
+    assert any("'Bad Input' x2 (first at row " + str(300 + first_row) in n for n in notes)
+    assert not any(q["kind"] in ("irregular_stamps", "repeated_stamps")
+                   for q in found["quality"]), notes
+    refused = run("detect", path, "--op", "OP", "--pv", "PV", "--time", "Time",
+                  "--gaps", "refuse")
+    assert refused.returncode == 2
+    assert (f"column 'OP' (OP), row {100 + first_row} of the file: 'I/O Timeout' is not a "
+            "number") in refused.stderr
 
 
 @pytest.mark.parametrize("arguments,message", [

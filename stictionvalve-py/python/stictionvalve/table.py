@@ -1,9 +1,26 @@
 """Columns of a CSV or Parquet record, read for the commands: every failure is a ValueError
-whose one line names the file, and where it can, the column and the row."""
+whose one line names the file, and where it can, the column and the row.
 
+Historian exports are read as they come: a CSV separated by commas, semicolons or tabs, with
+decimal commas where the separator is not a comma (a European locale's export), day-first
+dates (18.12.2026 06:00:00), and, for `detect`, a historian's status text in a column of
+numbers ("I/O Timeout", "Bad Input", "Shutdown") read as a gap and said."""
+
+from collections import Counter
 from pathlib import Path
+import re
 
 import numpy as np
+
+SEPARATORS = (",", ";", "\t")
+# A cell that is a number written with a decimal comma, or with a decimal point.
+DECIMAL_COMMA = re.compile(r"^[-+]?\d*,\d+(?:[eE][-+]?\d+)?$")
+DECIMAL_POINT = re.compile(r"^[-+]?\d*\.\d+(?:[eE][-+]?\d+)?$")
+# A day-first date as historians of a European locale write it: 18.12.2026 or 18.12.26.
+DOTTED_DATE = re.compile(r"^\s*\d{1,2}\.\d{1,2}\.\d{2,4}")
+# A column is read as numbers with a few status texts when at least this share of its filled
+# cells are numbers; below it, it is text (a wrong column) and refused.
+NUMBERS_AT_LEAST = 0.5
 
 
 def read_parquet_without_threads(path):
@@ -15,6 +32,28 @@ def read_parquet_without_threads(path):
     import pyarrow.parquet as pq
 
     return pq.read_table(str(path), use_threads=False).to_pandas(use_threads=False)
+
+
+def csv_format(path):
+    """(separator, decimal mark, lines to skip) of a CSV file from its first lines: the
+    separator the header holds most of (a comma on a tie) or the one an Excel "sep=;" line
+    names, and a decimal comma when the file is not separated by commas and its numbers are
+    written with commas and never with points."""
+    with open(path, encoding="utf-8", errors="replace") as file:
+        lines = [line for _, line in zip(range(50), file) if line.strip()]
+    if not lines:
+        return ",", ".", 0
+    skip = 0
+    if lines[0].strip().lower().startswith("sep=") and len(lines[0].strip()) == 5:
+        named, skip, lines = lines[0].strip()[4], 1, lines[1:]
+        if not lines:
+            return named, ".", skip
+    counts = Counter({separator: lines[0].count(separator) for separator in SEPARATORS})
+    separator = named if skip else max(SEPARATORS, key=lambda s: (counts[s], s == ","))
+    cells = [cell.strip().strip('"') for line in lines[1:] for cell in line.split(separator)]
+    comma = (separator != "," and any(DECIMAL_COMMA.match(cell) for cell in cells)
+             and not any(DECIMAL_POINT.match(cell) for cell in cells))
+    return separator, "," if comma else ".", skip
 
 
 def read_table(path):
@@ -29,7 +68,11 @@ def read_table(path):
         if path.suffix.lower() in (".parquet", ".pq"):
             table = read_parquet_without_threads(path)
         else:
-            table = pd.read_csv(path)
+            separator, decimal, skip = csv_format(path)
+            table = pd.read_csv(path, sep=separator, decimal=decimal, skiprows=skip)
+            # The file's line of the first row (after the header and an Excel "sep=" line).
+            table.attrs["first_line"] = 2 + skip
+            table.attrs["decimal"] = decimal
     except pd.errors.EmptyDataError:
         raise ValueError(f"{path}: the file is empty (no columns)") from None
     except (OSError, ValueError, pd.errors.ParserError) as error:
@@ -53,8 +96,11 @@ def read_table(path):
     return table
 
 
-def numeric_column(table, path, name, role):
-    """Column `name` as float64; refuses text, booleans and time stamps by column and row."""
+def numeric_column(table, path, name, role, texts=None):
+    """Column `name` as float64; refuses booleans and time stamps, and text by column and row.
+    Given a list `texts`, a column mostly of numbers reads its text cells (a historian's status
+    such as "I/O Timeout") as NaN, a gap, and adds (text, count, first file row) to `texts`
+    for each distinct one."""
     import pandas as pd
 
     if name not in table.columns:
@@ -66,13 +112,35 @@ def numeric_column(table, path, name, role):
     if pd.api.types.is_datetime64_any_dtype(column):
         raise ValueError(f"{path}: column {name!r} ({role}) holds time stamps: give it as the "
                          "time column (--time)")
-    values = pd.to_numeric(column, errors="coerce")
-    bad = values.isna() & column.notna()
+    first_line = table.attrs.get("first_line", 2)
+    numbers = column
+    if table.attrs.get("decimal") == "," and column.dtype == object:
+        # pandas leaves a column with a status text in it as text, decimal commas and all.
+        numbers = column.map(lambda v: v.replace(",", ".") if isinstance(v, str) else v)
+    values = pd.to_numeric(numbers, errors="coerce")
+    bad = (values.isna() & column.notna()).to_numpy()
     if bad.any():
-        row = int(np.flatnonzero(bad.to_numpy())[0])
-        raise ValueError(f"{path}: column {name!r} ({role}), row {row + 2} of the file: "
-                         f"{column.iloc[row]!r} is not a number")
+        rows = np.flatnonzero(bad)
+        read = int(values.notna().sum())
+        if texts is None or read < NUMBERS_AT_LEAST * (read + len(rows)):
+            raise ValueError(f"{path}: column {name!r} ({role}), row {rows[0] + first_line} "
+                             f"of the file: {column.iloc[rows[0]]!r} is not a number")
+        said = Counter(str(column.iloc[row]).strip() for row in rows)
+        firsts = {}
+        for row in rows:
+            firsts.setdefault(str(column.iloc[row]).strip(), int(row) + first_line)
+        texts.extend((text, count, firsts[text]) for text, count in said.most_common())
     return values.to_numpy(dtype=np.float64)
+
+
+def status_note(role, texts):
+    """One line on the text cells a column's numbers held, read as gaps."""
+    shown = ", ".join(f"{text!r} x{count} (first at row {row})" for text, count, row
+                      in texts[:4])
+    more = f" and {len(texts) - 4} more" if len(texts) > 4 else ""
+    cells = sum(count for _, count, _ in texts)
+    return (f"{role} holds {cells} text cell{'s' if cells > 1 else ''} among its numbers "
+            f"({shown}{more}): a historian's status, not a value, read as a gap")
 
 
 def time_column(table, path, name):
@@ -87,10 +155,35 @@ def time_column(table, path, name):
         return column.to_numpy(dtype="datetime64[ns]")
     if pd.api.types.is_numeric_dtype(column) and not pd.api.types.is_bool_dtype(column):
         return column.to_numpy(dtype=np.float64)
-    stamps = pd.to_datetime(column, errors="coerce")
+    stamps = parsed_times(column)
     bad = stamps.isna()
     if bad.any():
         row = int(np.flatnonzero(bad.to_numpy())[0])
-        raise ValueError(f"{path}: time column {name!r}, row {row + 2} of the file: "
+        line = row + table.attrs.get("first_line", 2)
+        raise ValueError(f"{path}: time column {name!r}, row {line} of the file: "
                          f"{column.iloc[row]!r} is not a time")
     return stamps.to_numpy(dtype="datetime64[ns]")
+
+
+def parsed_times(column):
+    """Text stamps as datetime64: day-first when written with dots (18.12.2026), else as pandas
+    reads them, and day-first when that leaves a stamp unread (13/12/2026 is no month-first
+    date). pandas alone reads 05.12.2026 as 12 May, and a record over midnight then jumps a
+    month."""
+    import warnings
+
+    import pandas as pd
+
+    first = next((str(v) for v in column if isinstance(v, str) and v.strip()), "")
+    orders = (True, False) if DOTTED_DATE.match(first) else (False, True)
+    best = None
+    for dayfirst in orders:
+        with warnings.catch_warnings():
+            # pandas warns when it guesses a format element by element; the result is checked.
+            warnings.simplefilter("ignore", UserWarning)
+            stamps = pd.to_datetime(column, errors="coerce", dayfirst=dayfirst)
+        if not stamps.isna().any():
+            return stamps
+        if best is None or stamps.isna().sum() < best.isna().sum():
+            best = stamps
+    return best

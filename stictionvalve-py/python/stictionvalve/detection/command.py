@@ -10,7 +10,8 @@ import math
 import sys
 
 from .. import PROCESSES
-from ..table import numeric_column, read_table, time_column
+from ..table import numeric_column, read_table, status_note, time_column
+from .record import Finding
 
 
 def add_parser(commands):
@@ -68,12 +69,25 @@ def run(args):
     from . import detect
 
     table = read_table(args.file)
-    op = numeric_column(table, args.file, args.op, "OP")
-    pv = numeric_column(table, args.file, args.pv, "PV")
-    sp = numeric_column(table, args.file, args.sp, "SP") if args.sp else None
+    # With gaps interpolated, a historian's status text among the numbers is a gap, said; with
+    # gaps refused, it is refused by row.
+    statuses = {}
+
+    def column(name, role):
+        texts = [] if args.gaps == "interpolate" else None
+        values = numeric_column(table, args.file, name, role, texts)
+        if texts:
+            statuses[role] = texts
+        return values
+
+    op, pv = column(args.op, "OP"), column(args.pv, "PV")
+    sp = column(args.sp, "SP") if args.sp else None
     stamps = time_column(table, args.file, args.time) if args.time else None
     found = detect(op, pv, args.ts, time=stamps, sp=sp, process=args.process,
                    op_range=args.op_range, gaps=args.gaps)
+    found.quality[:0] = [Finding("status_text", status_note(role, texts),
+                                 float(sum(count for _, count, _ in texts)))
+                         for role, texts in statuses.items()]
     if args.json:
         print(json.dumps(found.as_dict(), indent=2))
     else:

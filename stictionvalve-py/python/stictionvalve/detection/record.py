@@ -106,11 +106,13 @@ def _fill_gaps(values, name, gaps, quality):
                              "(gaps='interpolate' fills short gaps)")
     if bad.mean() > MAX_GAP_SHARE:
         raise UnusableRecord(f"{name} is missing on {bad.mean():.0%} of the samples (first at "
-                             f"row {first}): too many gaps to analyse")
+                             f"sample {first}): too many gaps to analyse")
     good = np.flatnonzero(~bad)
     filled = np.interp(np.arange(len(values)), good, values[good])
-    quality.append(Finding("gaps", f"{name} had {int(bad.sum())} missing samples (first at row "
-                           f"{first}), interpolated", float(bad.sum())))
+    missing = int(bad.sum())
+    samples = "sample" if missing == 1 else "samples"
+    quality.append(Finding("gaps", f"{name} had {missing} missing {samples} (first at sample "
+                           f"{first}, counted from 0), interpolated", float(missing)))
     return filled
 
 

@@ -187,6 +187,27 @@ def test_a_historian_export_is_read_as_its_locale_wrote_it(tmp_path, separator, 
             "number") in refused.stderr
 
 
+@pytest.mark.parametrize("offsets", [True, False])
+def test_a_record_over_the_end_of_daylight_saving(tmp_path, offsets):
+    # Central European local time: 02:59:59 +02:00 is followed by 02:00:00 +01:00 (01:00 UTC).
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=1200)
+    utc = pd.Timestamp("2026-10-25 00:50") + pd.to_timedelta(np.arange(len(op)), unit="s")
+    summer = utc < pd.Timestamp("2026-10-25 01:00")
+    local = [u + pd.Timedelta(hours=2 if s else 1) for u, s in zip(utc, summer)]
+    stamps = [f"{t:%Y-%m-%d %H:%M:%S}" + (("+02:00" if s else "+01:00") if offsets else "")
+              for t, s in zip(local, summer)]
+    path = tmp_path / "dst.csv"
+    pd.DataFrame({"t": stamps, "op": op, "pv": pv}).to_csv(path, index=False)
+    result = run("detect", path, "--op", "op", "--pv", "pv", "--time", "t")
+    if offsets:  # one clock: 1 s steps throughout
+        assert result.returncode == 0, result.stderr
+        assert "at 1 s" in result.stdout and "stamps" not in result.stdout, result.stdout
+    else:
+        assert result.returncode == 2
+        assert f"time goes backwards at sample {int(summer.sum())}" in result.stderr
+        assert "daylight saving" in result.stderr
+
+
 @pytest.mark.parametrize("arguments,message", [
     (["--workers", "0"], "--workers 0: a LocalCluster needs at least one worker"),
     (["--seed", "-1"], "--seed"),

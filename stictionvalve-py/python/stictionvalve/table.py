@@ -151,6 +151,8 @@ def time_column(table, path, name):
         raise ValueError(f"{path}: no time column {name!r} (columns: "
                          f"{', '.join(map(str, table.columns))})")
     column = table[name]
+    if isinstance(column.dtype, pd.DatetimeTZDtype):
+        return column.dt.tz_convert(None).to_numpy(dtype="datetime64[ns]")
     if pd.api.types.is_datetime64_any_dtype(column):
         return column.to_numpy(dtype="datetime64[ns]")
     if pd.api.types.is_numeric_dtype(column) and not pd.api.types.is_bool_dtype(column):
@@ -181,7 +183,10 @@ def parsed_times(column):
         with warnings.catch_warnings():
             # pandas warns when it guesses a format element by element; the result is checked.
             warnings.simplefilter("ignore", UserWarning)
-            stamps = pd.to_datetime(column, errors="coerce", dayfirst=dayfirst)
+            # In UTC: stamps with offsets (+02:00, then +01:00 after daylight saving ends) are
+            # one clock; stamps without are read as they are.
+            stamps = pd.to_datetime(column, errors="coerce", dayfirst=dayfirst,
+                                    utc=True).dt.tz_localize(None)
         if not stamps.isna().any():
             return stamps
         if best is None or stamps.isna().sum() < best.isna().sum():

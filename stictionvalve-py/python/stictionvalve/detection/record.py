@@ -75,7 +75,11 @@ def regular_grid(time, signals, quality):
     backwards = np.flatnonzero(steps < 0)
     if backwards.size:
         k = int(backwards[0]) + 1
-        raise UnusableRecord(f"time goes backwards at sample {k} ({time[k - 1]} -> {time[k]} s)")
+        # A local clock set back an hour when daylight saving ends.
+        hint = (": a local clock set back for daylight saving? Export the stamps in UTC or "
+                "with their offsets" if abs(abs(steps[k - 1]) - 3600.0) <= 60.0 else "")
+        raise UnusableRecord(f"time goes backwards at sample {k} ({time[k - 1]} -> {time[k]} s)"
+                             f"{hint}")
     repeated = steps == 0
     if repeated.any():
         quality.append(Finding("repeated_stamps", f"{int(repeated.sum())} repeated time stamps "

@@ -8,8 +8,9 @@ The records (`draw_case`, seed BENCH_SEED, held out from the combined model's tr
 751 samples each (the issue's records), sampled every 1-60 s, of four kinds:
 - sticky: the sweep's loop with its valve's S log-uniform in 0.5-10 % and J / S in 0.2-1;
 - clean: the same loops with a linear valve (the sweep's load and measurement noise only);
-- external: a linear valve and an outside sinusoidal load (1-8 % of travel, 12-120 samples a
-  period): what a detector must not call stiction;
+- external: a linear valve and an outside oscillating load (1-8 % of travel, 12-120 samples a
+  period), a sine, a triangle or an upstream sticky valve's lagged square wave, a third each:
+  what a detector must not call stiction;
 - tuning: a linear valve and the controller's gain at 75-95 % of the loop's gain margin;
 and one artefact each: none, historian compression (a dead band of 5-40 % of the signal's
 standard deviation), PV quantisation (0.1, 0.5 or 1 PV unit), a cascade set point moving on
@@ -24,7 +25,7 @@ import time
 
 import numpy as np
 from stictionvalve.dataset.distribution import draw
-from stictionvalve.dataset.plant import Artefacts, gain_margin, plant_record
+from stictionvalve.dataset.plant import EXTERNAL_SHAPES, Artefacts, gain_margin, plant_record
 from stictionvalve.detection import MIN_PERIOD_SAMPLES, combine, detect, oscillation
 
 BENCH_SEED = 2026
@@ -71,6 +72,7 @@ def draw_case(seed, index, samples, kind=None):
     if kind == "external":
         per_period = float(rng.uniform(12, 120))
         options["external"] = (float(rng.uniform(1.0, 8.0)), per_period * options["every"])
+        options["external_shape"] = str(rng.choice(EXTERNAL_SHAPES))
     friction = None
     if kind == "sticky":
         s = math.exp(rng.uniform(math.log(0.5), math.log(10.0)))

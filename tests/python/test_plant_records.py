@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from stictionvalve.dataset import Settings, partition, read
-from stictionvalve.dataset.plant import Artefacts, dead_band, gain_margin, plant_record
+from stictionvalve.dataset.plant import (Artefacts, dead_band, external_load, gain_margin,
+                                         plant_record)
 from stictionvalve.dataset.distribution import draw
 
 CLI = Path(sys.executable).with_name("stictionvalve")
@@ -46,6 +47,26 @@ def test_an_outside_oscillation_sets_the_period_of_a_linear_loop():
     spectrum = np.abs(np.fft.rfft(record.pv - record.pv.mean()))
     peak = np.fft.rfftfreq(len(record.pv))[np.argmax(spectrum[1:]) + 1]
     assert 1 / peak == pytest.approx(100.0, rel=0.05)
+
+
+def test_an_outside_load_has_the_shape_it_is_named_for():
+    period, amplitude = 40.0, 3.0
+    sine = external_load(amplitude, period, 0.0, "sine", 400)
+    assert np.allclose(sine, 3.0 * np.sin(2 * np.pi * np.arange(400) / 40.0))
+    # The triangle: from -3 at t = 30 to +3 at t = 50, a straight line of slope 4 A / period.
+    triangle = external_load(amplitude, period, 0.0, "triangle", 400)
+    assert triangle[30] == pytest.approx(-3.0) and triangle[50] == pytest.approx(3.0)
+    assert np.allclose(np.diff(triangle[30:51]), 4 * 3.0 / 40.0)
+    # The square wave through a lag of 4 s: at its level from the start (it ran before the
+    # record), turned at t = 20 and then within 2 A e^-(t - 20) / 4 of -A.
+    square = external_load(amplitude, period, 0.1, "square", 400)
+    turn = (np.pi - 0.1) * 40.0 / (2 * np.pi)  # 19.4 s
+    assert square[0] == pytest.approx(3.0)
+    later = np.arange(int(turn) + 1, int(turn) + 20)
+    assert np.all(np.abs(square[later] + 3.0) <= 6.0 * np.exp(-(later - turn) / 4.0) + 1e-12)
+    assert np.all(np.abs(square) <= 3.0 + 1e-12)
+    with pytest.raises(ValueError, match="not one of sine, triangle, square"):
+        external_load(amplitude, period, 0.0, "saw", 10)
 
 
 def test_the_gain_margin_is_where_the_loop_starts_to_ring():

@@ -17,7 +17,10 @@ is simulated at the sweep's 1 s by the Rust core, then read as a historian would
   primary's output, 2 % of the PV scale), instead of the sweep's few steps;
 - `external`: an oscillating load from outside the loop, (amplitude in % of travel, period in s;
   a period of None is drawn uniform in 12-120 samples of the record), added to the sweep's load
-  at the process input: the case a detector must not call stiction;
+  at the process input: the case a detector must not call stiction; `external_shape` is its
+  wave (`external_load`): "sine", "triangle" (a load that ramps up and down, an upstream level)
+  or "square" (an upstream sticky valve's slips, through a lag of a tenth of the period: the
+  look-alike that OP and PV alone cannot always tell from stiction);
 - `fault`: `"dead"` (PV constant at a tiny value from the start, a failed transmitter) or
   `"frozen"` (PV holds its value from the middle of the record on).
 
@@ -31,6 +34,7 @@ from dataclasses import dataclass, replace
 import math
 
 import numpy as np
+from scipy.signal import lfilter
 
 from .._native import simulate_loop
 from .distribution import TS, draw
@@ -43,6 +47,7 @@ class Artefacts:
     quantum: float = 0.0
     cascade: bool = False
     external: tuple = None  # (amplitude % of travel, period s)
+    external_shape: str = "sine"  # or "triangle", "square" (`external_load`)
     fault: str = None  # "dead" or "frozen"
     sp_steps: bool = True  # the sweep's set-point steps; False: SP constant at PV's start
 
@@ -65,6 +70,27 @@ class PlantRecord:
     @property
     def sticky(self):
         return self.spec.S > 0
+
+
+EXTERNAL_SHAPES = ("sine", "triangle", "square")
+
+
+def external_load(amplitude, period, phase, shape, samples, ts=1.0):
+    """The outside load of `shape`, amplitude `amplitude`, over `samples` samples `ts` s apart:
+    sin(2 pi t / period + phase), the triangle through the same turns, or the square wave of
+    the same sign through a first-order lag of time constant period / 10."""
+    angle = 2 * math.pi * np.arange(samples) * ts / period + phase
+    if shape == "sine":
+        return amplitude * np.sin(angle)
+    if shape == "triangle":
+        return amplitude * (2 / math.pi) * np.arcsin(np.sin(angle))
+    if shape == "square":
+        pole = math.exp(-ts / (period / 10))
+        # Started at its level, as if it had been running before the record.
+        square = np.sign(np.sin(angle))
+        return amplitude * lfilter([1 - pole], [1, -pole], square,
+                                   zi=[pole * square[0]])[0]
+    raise ValueError(f"external shape {shape!r} is not one of {', '.join(EXTERNAL_SHAPES)}")
 
 
 def _extra_generator(seed, index):
@@ -97,7 +123,8 @@ def plant_record(seed, index, samples=751, artefacts=Artefacts(), stiction=None,
         if period is None:
             period = float(rng.uniform(12, 120)) * every * TS
         phase = float(rng.uniform(0, 2 * math.pi))
-        load = load + amplitude * np.sin(2 * math.pi * np.arange(fine) * TS / period + phase)
+        load = load + external_load(amplitude, period, phase, artefacts.external_shape, fine,
+                                    TS)
     sp = drive.sp if artefacts.sp_steps else np.full(fine, spec.pv0)
     if artefacts.cascade:
         scale = 0.02 * max(abs(spec.pv0), 1.0)

@@ -50,6 +50,7 @@ class Case:
     ts: float
     detection: object
     seconds: float
+    shape: str = ""  # the outside load's wave, for the external kind
 
 
 def draw_case(seed, index, samples, kind=None):
@@ -98,8 +99,10 @@ def study(count=240, seed=BENCH_SEED, samples=751):
         found = detect(record.op, record.pv, time=record.time)
         seconds = time.perf_counter() - started
         spec = record.spec
+        shape = record.artefacts.external_shape if kind == "external" else ""
         cases.append(Case(index, kind, artefact, spec.process, record.sticky, oscillates,
-                          spec.J / spec.sigma_load, spec.S, spec.J, record.ts, found, seconds))
+                          spec.J / spec.sigma_load, spec.S, spec.J, record.ts, found, seconds,
+                          shape))
     return cases
 
 
@@ -287,6 +290,8 @@ def section(out_dir, count=240):
         "By kind of loop:", breakdown(cases, "kind", [k for k, _ in KINDS]),
         "By artefact:", breakdown(asked, "artefact", ARTEFACTS),
         "By process:", breakdown(asked, "process", ("fopdt", "integrating")),
+        "Outside loads by their wave (an upstream sticky valve's square wave is the look-alike):",
+        breakdown([c for c in cases if c.kind == "external"], "shape", EXTERNAL_SHAPES),
         "Sticky records by J / sigma_load (how far the slip jump stands out of the load):",
         band_table(cases),
         "![combined score by kind](detect_scores.png)", *examples,

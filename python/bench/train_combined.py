@@ -3,7 +3,8 @@ figures, `stictionvalve.detection.combine`) on synthetic plant records only, and
 stictionvalve-py/python/stictionvalve/detection/combined_model.py.
 
 The records are the detector benchmark's kinds (`detect_benchmark.draw_case`: sticky valves,
-linear valves under noise, linear valves under an outside oscillation; compression,
+linear valves under noise, linear valves under an outside oscillation (a sine, a triangle or an
+upstream sticky valve's lagged square wave), behind aggressive tuning; compression,
 quantisation, slow sampling, cascade set points, set-point steps) drawn with a seed of their
 own (TRAINING_SEED), so the benchmark's records (its own seed) are held out. A record is a
 positive when its valve sticks and its noise-free PV cycles (a sticky valve that does not cycle
@@ -95,7 +96,7 @@ def main():
         print(f"  {name:15s} {weight:+.3f}")
     # The verdict's threshold is chosen from these training records, never the benchmark's.
     scores = 1.0 / (1.0 + np.exp(-(theta[0] + z @ theta[1:])))
-    passes = np.array([combine.hammerstein_passes(s) is True for s in statistics])
+    passes = np.array([combine.hammerstein_passes(float(s)) is True for s in statistics])
     print("score threshold: sticky called (of the sticky), stiction-free called (of those), "
           "with the Hammerstein test")
     for threshold in (0.2, 0.3, 0.4, 0.5, 0.6):

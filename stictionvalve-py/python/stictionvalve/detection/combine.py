@@ -16,9 +16,10 @@ import math
 from . import combined_model
 
 # Chosen on the training records (python/bench/train_combined.py prints the table), never the
-# benchmark's: of the 578 that cycle in 4 samples or more, with the Hammerstein test, 83 % of
-# the sticky ones are called sticky and 3.4 % of the stiction-free ones at 0.3; 78 % and 2.2 %
-# at 0.4; 85 % and 4.3 % at 0.2.
+# benchmark's: of the 572 that cycle in 4 samples or more (outside loads a third each sines,
+# triangles and lagged square waves), with the Hammerstein test, 78 % of the sticky ones are
+# called sticky and 5.4 % of the stiction-free ones that cycle at 0.3; 74 % and 3.9 % at 0.4;
+# 82 % and 9.0 % at 0.2. Most stiction-free records do not cycle, so of them all it is less.
 STICTION_SCORE = 0.3
 
 # The Hammerstein test's threshold on samples x ln(L_linear / L_valve), chi-squared with two

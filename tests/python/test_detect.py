@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from stictionvalve import detect
 from stictionvalve.detection import UnusableRecord
-from stictionvalve.detection.record import interpolate_held, repeated_share
+from stictionvalve.detection.record import interpolate_held, repeated_share, spikes
 
 from isa.reference import RevisedValve
 
@@ -139,6 +139,36 @@ def test_interpolating_a_held_signal_restores_its_ramps():
     assert interpolate_held(held).tolist() == [0.0, 1.0, 2.0, 3.0, 4.5, 6.0]
     assert repeated_share(held) == pytest.approx(3 / 5)
     assert repeated_share(np.arange(6.0)) == 0
+
+
+def test_a_spike_leaves_the_range_and_comes_back_a_slip_jump_stays():
+    signal = np.repeat([0.0, 10.0, 0.0, 10.0], 25)  # slip jumps: PV moves and stays
+    signal = signal + 0.01 * np.sin(np.arange(100))
+    signal[40] = 80.0  # a glitch up, more than 5 quartile spreads (10) beyond the quartiles
+    signal[70:72] = -70.0  # and one of two samples down
+    signal[90] = 55.0  # within 5 spreads: not a glitch
+    assert spikes(signal).tolist() == [40, 70, 71]
+    # A glitch that does not come back (a new level, a slip of 80) is no spike.
+    stays = signal.copy()
+    stays[41:] += 80.0
+    assert 40 not in spikes(stays).tolist()
+    # A cycle of two samples flickers within its range: nothing is taken for a glitch.
+    found = detect(np.tile([40.0, 60.0], 200), np.tile([0.0, 10.0], 200), ts=1.0)
+    assert not [q for q in found.quality if q.kind == "spikes"]
+
+
+def test_spikes_in_pv_are_found_named_and_mended():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    glitched = pv.copy()
+    at = [300, 900, 1500, 1900]
+    glitched[at] = [0.0, 200.0, 0.0, 200.0]  # a transmitter's glitches to its range's ends
+    found = detect(op, glitched, ts=1.0)
+    spiked = [q for q in found.quality if q.kind == "spikes"]
+    assert spiked and spiked[0].value == 4
+    assert "at sample 300, 900, 1500, 1900" in spiked[0].note
+    assert found.stiction is True
+    clean = detect(op, pv, ts=1.0)
+    assert found.S == pytest.approx(clean.S, rel=0.05)
 
 
 def test_quantisation_is_found():

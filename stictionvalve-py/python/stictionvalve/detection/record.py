@@ -2,12 +2,13 @@
 
 Historian exports are not simulations: their time stamps repeat or skip, their samples are
 compressed (the last stored value repeats until the signal leaves a dead band), their PV is
-quantised, a transmitter can be dead, OP can be in another range than 0-100 %. Each of these is
-found, written into `quality` as a Finding, and either mended (compression: linear
-interpolation between the stored points, as Thornhill, Choudhury and Shah, Control Eng.
-Practice 2004, recommend for compressed data; irregular stamps: resampled; short gaps:
-interpolated) or reported as the reason the record cannot tell. `UnusableRecord` (a ValueError)
-is raised only for input that is not a record at all (wrong shapes, no sample period).
+quantised, a transmitter can be dead or glitch (a sample or two far outside the range), OP can
+be in another range than 0-100 %. Each of these is found, written into `quality` as a Finding,
+and either mended (compression: linear interpolation between the stored points, as Thornhill,
+Choudhury and Shah, Control Eng. Practice 2004, recommend for compressed data; irregular
+stamps: resampled; short gaps and spikes: interpolated) or reported as the reason the record
+cannot tell. `UnusableRecord` (a ValueError) is raised only for input that is not a record at
+all (wrong shapes, no sample period).
 """
 
 from dataclasses import dataclass, field
@@ -20,6 +21,14 @@ MOVING_SP_SHARE = 0.3  # a set point that changes on more samples than this move
 MAX_GAP_SHARE = 0.2
 MIN_SAMPLES = 100
 OP_RANGE_TOLERANCE = 1.0  # % of travel beyond 0-100 still read as percent
+# A spike: one or two samples in a row far outside the signal's range (beyond the quartiles by
+# SPIKE_FENCE times their spread, past Tukey's far-out fences at 3), and the samples around
+# them inside and in agreement: a transmitter's or a link's glitch to its range's end. A slip jump or a quantum's flicker
+# stays within the range. More than MAX_SPIKE_SHARE of the samples so is not glitches.
+SPIKE_FENCE = 5.0
+SPIKE_RETURN = 0.1  # the samples around a spike differ by at most this share of its height
+MAX_SPIKE_RUN = 2
+MAX_SPIKE_SHARE = 0.03
 
 
 class UnusableRecord(ValueError):
@@ -120,6 +129,52 @@ def _fill_gaps(values, name, gaps, quality):
     return filled
 
 
+def spikes(values):
+    """Indices of the runs of at most MAX_SPIKE_RUN samples beyond the far-out fences, with a
+    sample inside them before and after."""
+    low, high = np.percentile(values, [25, 75])
+    spread = high - low
+    if not spread > 0:
+        return np.array([], dtype=int)
+    outside = (values < low - SPIKE_FENCE * spread) | (values > high + SPIKE_FENCE * spread)
+    found = []
+    k, n = 1, len(values)
+    while k < n - 1:
+        if outside[k] and not outside[k - 1]:
+            end = k
+            while end < n and outside[end]:
+                end += 1
+            # Back at once: the samples around agree, against how far the run went.
+            if end < n and end - k <= MAX_SPIKE_RUN:
+                went = np.max(np.abs(values[k:end] - values[k - 1]))
+                if abs(values[end] - values[k - 1]) <= SPIKE_RETURN * went:
+                    found.extend(range(k, end))
+            k = end
+        k += 1
+    return np.array(found, dtype=int)
+
+
+def _despiked(values, name, quality):
+    found = spikes(values)
+    if found.size == 0:
+        return values
+    if found.size > MAX_SPIKE_SHARE * len(values):
+        quality.append(Finding("spikes", f"{name} leaves its range and comes back at once on "
+                               f"{found.size} samples, too many to be glitches: left as they "
+                               "are", float(found.size)))
+        return values
+    inside = np.ones(len(values), dtype=bool)
+    inside[found] = False
+    mended = values.copy()
+    mended[found] = np.interp(found, np.flatnonzero(inside), values[inside])
+    shown = ", ".join(str(int(k)) for k in found[:5]) + (" ..." if found.size > 5 else "")
+    counted = "1 spike" if found.size == 1 else f"{found.size} spikes"
+    quality.append(Finding("spikes", f"{name} had {counted} (one or two samples far outside its "
+                           f"range, at sample {shown}): interpolated between the samples around",
+                           float(found.size)))
+    return mended
+
+
 def repeated_share(values):
     return float(np.mean(values[1:] == values[:-1])) if len(values) > 1 else 0.0
 
@@ -211,6 +266,8 @@ def prepare(op, pv, ts=None, *, time=None, sp=None, op_range=None, gaps="interpo
                               "saturated, so the record says nothing about the valve")
         quality.append(Finding("frozen_op", record.cannot_tell, float(op[0])))
         return record
+    pv = _despiked(pv, "PV", quality)
+    op = _despiked(op, "OP", quality)
     run = _longest_run(pv)
     if run > 0.3 * len(pv) and repeated_share(pv) < 0.95:
         quality.append(Finding("frozen_pv", f"PV holds one value for {run} samples in a row "

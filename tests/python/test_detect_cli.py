@@ -94,6 +94,8 @@ def _files(folder):
         f"{k},{a},{a},{b}" for k, (a, b) in enumerate(zip(op, pv))))
     cases["text named parquet"] = folder / "text.parquet"
     cases["text named parquet"].write_text("t,op,pv\n1,2,3\n")
+    cases["text named xlsx"] = folder / "text.xlsx"
+    cases["text named xlsx"].write_text("t,op,pv\n1,2,3\n")
     backwards = good.copy()
     backwards.loc[200, "t"] = 10.0
     cases["backwards time"] = folder / "backwards.csv"
@@ -110,6 +112,7 @@ EXPECTED = {
     "text column": "row 2 of the file: 'FIC101.PV' is not a number",
     "bool column": "true/false", "duplicated column": "more than once",
     "text named parquet": "not a readable Parquet file",
+    "text named xlsx": "not a readable Excel file",
     "backwards time": "time goes backwards at sample 200", "short": "at least 100",
     "missing": "no such file",
 }
@@ -185,6 +188,32 @@ def test_a_historian_export_is_read_as_its_locale_wrote_it(tmp_path, separator, 
     assert refused.returncode == 2
     assert (f"column 'OP' (OP), row {100 + first_row} of the file: 'I/O Timeout' is not a "
             "number") in refused.stderr
+
+
+def test_an_excel_export_is_read_from_its_first_sheet(tmp_path):
+    from stictionvalve import detect
+
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=1200)
+    stamps = pd.Timestamp("2026-12-05 23:55") + pd.to_timedelta(np.arange(len(op)), unit="s")
+    cells = pd.Series(pv, dtype=object)
+    cells[300] = "Bad Input"
+    path = tmp_path / "datalink.xlsx"
+    with pd.ExcelWriter(path, engine="openpyxl") as book:
+        pd.DataFrame({"Time": stamps, "OP": op, "PV": cells}).to_excel(book, index=False)
+        pd.DataFrame({"notes": ["a second sheet is not read"]}).to_excel(
+            book, sheet_name="notes", index=False)
+    result = run("detect", path, "--op", "OP", "--pv", "PV", "--time", "Time", "--json")
+    assert result.returncode == 0, result.stderr
+    found = json.loads(result.stdout)
+    pv = pv.copy()
+    pv[300] = np.nan
+    assert found["ts"] == 1.0
+    assert found["score"] == pytest.approx(detect(op, pv, 1.0).score, abs=1e-12)
+    assert any("'Bad Input' x1 (first at row 302)" in q["note"] for q in found["quality"])
+    old = tmp_path / "old.xls"
+    old.write_bytes(b"\xd0\xcf\x11\xe0")
+    refused = run("detect", old, "--op", "OP", "--pv", "PV", "--ts", "1")
+    assert refused.returncode == 2 and "save it as .xlsx or CSV" in refused.stderr
 
 
 @pytest.mark.parametrize("offsets", [True, False])

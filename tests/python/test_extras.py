@@ -68,8 +68,18 @@ def test_the_extras_modules_are_pyprojects():
     modules = {"dask[distributed]": ("dask", "distributed")}
     for extra, requirements in declared.items():
         if extra == "all":
-            assert requirements == ["stictionvalve[fit,sweep,fmu]"]
+            assert requirements == ["stictionvalve[fit,sweep,fmu,excel]"]
             continue
         names = [m for r in requirements for m in modules.get(r, (r,))]
         assert tuple(names) == EXTRAS[extra], extra
     assert set(declared) - {"all"} == set(EXTRAS)
+
+
+def test_an_excel_export_without_openpyxl_names_the_excel_extra(tmp_path):
+    (tmp_path / "x.xlsx").write_bytes(b"PK")
+    result = without(["openpyxl"], "cli", "detect", "x.xlsx", "--op", "a", "--pv", "b",
+                     "--ts", "1", cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.splitlines() == [
+        "stictionvalve detect: reading x.xlsx needs the [excel] extra (openpyxl not installed): "
+        "pip install 'stictionvalve[excel]'"]

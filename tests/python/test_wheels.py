@@ -97,7 +97,7 @@ def test_the_metadata_is_complete(wheels):
     assert fields["License"] == ["MIT OR Apache-2.0"]
     assert sorted(fields["License-File"]) == ["LICENSE-APACHE", "LICENSE-MIT"]
     assert fields["Requires-Python"] == [">=3.9"]
-    assert sorted(fields["Provides-Extra"]) == ["all", "fit", "fmu", "sweep"]
+    assert sorted(fields["Provides-Extra"]) == ["all", "excel", "fit", "fmu", "sweep"]
     assert "numpy" in fields["Requires-Dist"]
     assert "fmpy ; extra == 'fmu'" in fields["Requires-Dist"]
     assert any("MIT License" in c for c in fields["Classifier"])

@@ -4,6 +4,7 @@ that brings what it needs, so a missing one is one clear line, not a bare Import
     pip install 'stictionvalve[fit]'     # fit_valve, fit_loop, detect; the fit and detect commands
     pip install 'stictionvalve[sweep]'   # stictionvalve.dataset and the sweep command
     pip install 'stictionvalve[fmu]'     # the sweep's FMU engine (fmpy)
+    pip install 'stictionvalve[excel]'   # fit and detect read .xlsx exports (openpyxl)
     pip install 'stictionvalve[all]'
 """
 
@@ -14,6 +15,7 @@ EXTRAS = {
     "fit": ("scipy", "pandas", "pyarrow", "matplotlib"),
     "sweep": ("scipy", "pandas", "pyarrow", "dask", "distributed"),
     "fmu": ("fmpy",),
+    "excel": ("openpyxl",),
 }
 
 

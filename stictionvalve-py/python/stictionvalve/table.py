@@ -1,10 +1,11 @@
-"""Columns of a CSV or Parquet record, read for the commands: every failure is a ValueError
+"""Columns of a CSV, Parquet or Excel record, read for the commands: every failure is a ValueError
 whose one line names the file, and where it can, the column and the row.
 
-Historian exports are read as they come: a CSV separated by commas, semicolons or tabs, with
-decimal commas where the separator is not a comma (a European locale's export), day-first
-dates (18.12.2026 06:00:00), and, for `detect`, a historian's status text in a column of
-numbers ("I/O Timeout", "Bad Input", "Shutdown") read as a gap and said."""
+Historian exports are read as they come: an Excel workbook's first sheet (.xlsx, the [excel]
+extra), a CSV separated by commas, semicolons or tabs, with decimal commas where the separator
+is not a comma (a European locale's export), day-first dates (18.12.2026 06:00:00), and, for
+`detect`, a historian's status text in a column of numbers ("I/O Timeout", "Bad Input",
+"Shutdown") read as a gap and said."""
 
 from collections import Counter
 from pathlib import Path
@@ -13,6 +14,7 @@ import re
 import numpy as np
 
 SEPARATORS = (",", ";", "\t")
+EXCEL = (".xlsx", ".xlsm")
 # A cell that is a number written with a decimal comma, or with a decimal point.
 DECIMAL_COMMA = re.compile(r"^[-+]?\d*,\d+(?:[eE][-+]?\d+)?$")
 DECIMAL_POINT = re.compile(r"^[-+]?\d*\.\d+(?:[eE][-+]?\d+)?$")
@@ -32,6 +34,16 @@ def read_parquet_without_threads(path):
     import pyarrow.parquet as pq
 
     return pq.read_table(str(path), use_threads=False).to_pandas(use_threads=False)
+
+
+def read_workbook(path):
+    """The first sheet of an Excel workbook, its first row the header (openpyxl: the [excel]
+    extra). Excel's dates arrive as time stamps, a status text as text."""
+    import pandas as pd
+
+    table = pd.read_excel(path, sheet_name=0, engine="openpyxl")
+    table.attrs["first_line"] = 2
+    return table
 
 
 def csv_format(path):
@@ -64,9 +76,18 @@ def read_table(path):
         raise ValueError(f"{path}: is a folder, not a CSV or Parquet file")
     if not path.exists():
         raise ValueError(f"{path}: no such file")
+    suffix = path.suffix.lower()
+    if suffix == ".xls":
+        raise ValueError(f"{path}: an Excel 97-2003 workbook: save it as .xlsx or CSV")
+    if suffix in EXCEL:
+        from .extras import require
+
+        require("excel", f"reading {path.name}")
     try:
         if path.suffix.lower() in (".parquet", ".pq"):
             table = read_parquet_without_threads(path)
+        elif path.suffix.lower() in EXCEL:
+            table = read_workbook(path)
         else:
             separator, decimal, skip = csv_format(path)
             table = pd.read_csv(path, sep=separator, decimal=decimal, skiprows=skip)
@@ -76,11 +97,13 @@ def read_table(path):
     except pd.errors.EmptyDataError:
         raise ValueError(f"{path}: the file is empty (no columns)") from None
     except (OSError, ValueError, pd.errors.ParserError) as error:
-        kind = "Parquet" if path.suffix.lower() in (".parquet", ".pq") else "CSV"
+        kind = ("Parquet" if suffix in (".parquet", ".pq") else "Excel" if suffix in EXCEL
+                else "CSV")
         first = str(error).splitlines()[0] if str(error) else type(error).__name__
         raise ValueError(f"{path}: not a readable {kind} file ({first})") from None
-    except Exception as error:  # pyarrow's own errors are not ValueErrors
-        raise ValueError(f"{path}: not a readable file ({type(error).__name__}: "
+    except Exception as error:  # pyarrow's and zipfile's own errors are not ValueErrors
+        kind = "Excel file" if suffix in EXCEL else "file"
+        raise ValueError(f"{path}: not a readable {kind} ({type(error).__name__}: "
                          f"{str(error).splitlines()[0] if str(error) else ''})") from None
     names = [str(c) for c in table.columns]
     duplicated = sorted({n for n in names if names.count(n) > 1})

@@ -102,11 +102,28 @@ def test_a_partition_with_artefacts_is_read_as_the_historian_read_it(tmp_path):
     assert labels.status.tolist() == ["ok", "ok"]
 
 
+def test_a_sweeps_outside_load_takes_its_wave_and_says_it(tmp_path):
+    from stictionvalve.dataset.sweep import _settings_file
+
+    settings = Settings(loops=2, seed=7, samples=300, partition_size=2, external=4.0,
+                        external_shape="square")
+    assert settings.artefacts.external_shape == "square"
+    _settings_file(tmp_path, settings)
+    written = json.loads((tmp_path / "sweep.json").read_text())
+    assert written["external"] == 4.0 and written["external_shape"] == "square"
+    # The sine is the default, and a sweep of sines writes the sweep.json it always did.
+    sine = tmp_path / "sine"
+    sine.mkdir()
+    _settings_file(sine, Settings(loops=2, seed=7, samples=300, external=4.0))
+    assert "external_shape" not in json.loads((sine / "sweep.json").read_text())
+
+
 @pytest.mark.parametrize("args,message", [
     (["--seed", "-1"], "--seed -1"),
     (["--workers", "0"], "--workers 0"),
     (["--every", "0"], "--every 0"),
     (["--compression", "-1"], "--compression -1"),
+    (["--external-shape", "square"], "give its amplitude with --external"),
     (["--engine", "fmu", "--every", "10"], "native engine only"),
 ])
 def test_bad_sweep_arguments_get_one_line_and_exit_2(tmp_path, args, message):

@@ -160,7 +160,8 @@ def sweep_command(args):
                         partition_size=args.partition_size, engine=args.engine,
                         fmu=str(Path(args.fmu).resolve()) if args.engine == "fmu" else "",
                         every=args.every, compression=args.compression, quantum=args.quantum,
-                        cascade=args.cascade, external=args.external, fault=args.fault or "")
+                        cascade=args.cascade, external=args.external,
+                        external_shape=args.external_shape, fault=args.fault or "")
     try:
         outcome = run(settings, args.out, scheduler=args.scheduler, workers=args.workers,
                       progress=not args.quiet, verbose=args.verbose)
@@ -247,6 +248,9 @@ def parser():
                        help="a set point that moves on every sample (a cascade secondary)")
     plant.add_argument("--external", type=float, default=0.0,
                        help="an outside oscillating load of this amplitude (%% of travel)")
+    plant.add_argument("--external-shape", choices=["sine", "triangle", "square"],
+                       default="sine", help="the outside load's wave (square: an upstream "
+                       "sticky valve's slips, through a lag)")
     plant.add_argument("--fault", choices=["dead", "frozen"], help="a sensor fault on PV")
     from .extras import MissingExtra
 

@@ -39,13 +39,15 @@ LABEL_SCHEMA = pa.schema([
 ])
 
 
-ARTEFACT_FIELDS = ("every", "compression", "quantum", "cascade", "external", "fault")
+ARTEFACT_FIELDS = ("every", "compression", "quantum", "cascade", "external", "external_shape",
+                   "fault")
 
 
 @dataclass(frozen=True)
 class Settings:
     """What a sweep is: the same settings and seed give the same bytes. The plant artefacts
-    (`plant.Artefacts`: every, compression, quantum, cascade, external, fault) are off by
+    (`plant.Artefacts`: every, compression, quantum, cascade, external and its shape, fault)
+    are off by
     default; with any of them on, each loop is read as a historian would (`plant.plant_record`,
     native engine only) and `samples` counts the samples kept."""
 
@@ -60,6 +62,7 @@ class Settings:
     quantum: float = 0.0
     cascade: bool = False
     external: float = 0.0  # amplitude, % of travel (the period is drawn per loop)
+    external_shape: str = "sine"  # or "triangle", "square" (`plant.external_load`)
     fault: str = ""
 
     def artefacts_set(self):
@@ -77,7 +80,7 @@ class Settings:
         return Artefacts(every=self.every, compression=self.compression, quantum=self.quantum,
                          cascade=self.cascade,
                          external=(self.external, None) if self.external else None,
-                         fault=self.fault or None)
+                         external_shape=self.external_shape, fault=self.fault or None)
 
     @property
     def partitions(self):

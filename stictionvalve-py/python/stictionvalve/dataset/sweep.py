@@ -77,6 +77,14 @@ def _check(settings):
         value = getattr(settings, name)
         if not (value >= 0 and value < float("inf")):
             raise ValueError(f"--{name} {value}: must be a finite number >= 0")
+    from .plant import EXTERNAL_SHAPES
+
+    if settings.external_shape not in EXTERNAL_SHAPES:
+        raise ValueError(f"--external-shape {settings.external_shape!r}: one of "
+                         f"{', '.join(EXTERNAL_SHAPES)}")
+    if settings.external_shape != "sine" and not settings.external > 0:
+        raise ValueError(f"--external-shape {settings.external_shape} shapes the outside load: "
+                         "give its amplitude with --external")
     if settings.fault not in ("", "dead", "frozen"):
         raise ValueError(f"--fault {settings.fault!r}: 'dead' or 'frozen'")
     if settings.artefacts is not None and settings.engine != "native":

@@ -96,7 +96,7 @@ def main():
         print(f"  {name:15s} {weight:+.3f}")
     # The verdict's threshold is chosen from these training records, never the benchmark's.
     scores = 1.0 / (1.0 + np.exp(-(theta[0] + z @ theta[1:])))
-    passes = np.array([combine.hammerstein_passes(float(s)) is True for s in statistics])
+    passes = np.array([combine.hammerstein_passes(s) is True for s in statistics])
     print("score threshold: sticky called (of the sticky), stiction-free called (of those), "
           "with the Hammerstein test")
     for threshold in (0.2, 0.3, 0.4, 0.5, 0.6):

@@ -252,3 +252,13 @@ def test_the_result_is_json():
     assert {m["name"] for m in back["methods"]} >= {"horch_ccf", "curve_fitting"}
     assert all(set(m) == {"name", "verdict", "value", "threshold", "reference"}
                for m in back["methods"])
+
+
+def test_the_hammerstein_verdict_is_a_python_bool_for_numpy_statistics():
+    # The verdicts are read with `is True`; numpy's bool never is (the training script's
+    # threshold table once read 0.000 on every row so).
+    from stictionvalve.detection import combine
+
+    assert combine.hammerstein_passes(np.float64(combine.HAMMERSTEIN_LR + 1)) is True
+    assert combine.hammerstein_passes(np.float64(combine.HAMMERSTEIN_LR - 1)) is False
+    assert combine.hammerstein_passes(np.float64("nan")) is None

@@ -60,8 +60,11 @@ def csv_format(path):
         named, skip, lines = lines[0].strip()[4], 1, lines[1:]
         if not lines:
             return named, ".", skip
-    counts = Counter({separator: lines[0].count(separator) for separator in SEPARATORS})
-    separator = named if skip else max(SEPARATORS, key=lambda s: (counts[s], s == ","))
+    if skip:
+        separator = named
+    else:
+        counts = Counter({separator: lines[0].count(separator) for separator in SEPARATORS})
+        separator = max(SEPARATORS, key=lambda s: (counts[s], s == ","))
     cells = [cell.strip().strip('"') for line in lines[1:] for cell in line.split(separator)]
     comma = (separator != "," and any(DECIMAL_COMMA.match(cell) for cell in cells)
              and not any(DECIMAL_POINT.match(cell) for cell in cells))
@@ -84,9 +87,9 @@ def read_table(path):
 
         require("excel", f"reading {path.name}")
     try:
-        if path.suffix.lower() in (".parquet", ".pq"):
+        if suffix in (".parquet", ".pq"):
             table = read_parquet_without_threads(path)
-        elif path.suffix.lower() in EXCEL:
+        elif suffix in EXCEL:
             table = read_workbook(path)
         else:
             separator, decimal, skip = csv_format(path)
@@ -119,11 +122,17 @@ def read_table(path):
     return table
 
 
-def numeric_column(table, path, name, role, texts=None):
-    """Column `name` as float64; refuses booleans and time stamps, and text by column and row.
-    Given a list `texts`, a column mostly of numbers reads its text cells (a historian's status
-    such as "I/O Timeout") as NaN, a gap, and adds (text, count, first file row) to `texts`
-    for each distinct one."""
+def numeric_column(table, path, name, role):
+    """Column `name` as float64; refuses text, booleans and time stamps by column and row."""
+    values, _ = numbers_and_statuses(table, path, name, role, statuses_as_gaps=False)
+    return values
+
+
+def numbers_and_statuses(table, path, name, role, statuses_as_gaps):
+    """(column `name` as float64, [(text, count, first file row)] of its text cells). With
+    `statuses_as_gaps`, a column mostly of numbers reads its text cells (a historian's status
+    such as "I/O Timeout") as NaN, gaps; otherwise, and in a column mostly of text, the first
+    text cell is refused by row. Booleans and time stamps are refused."""
     import pandas as pd
 
     if name not in table.columns:
@@ -141,29 +150,19 @@ def numeric_column(table, path, name, role, texts=None):
         # pandas leaves a column with a status text in it as text, decimal commas and all.
         numbers = column.map(lambda v: v.replace(",", ".") if isinstance(v, str) else v)
     values = pd.to_numeric(numbers, errors="coerce")
-    bad = (values.isna() & column.notna()).to_numpy()
-    if bad.any():
-        rows = np.flatnonzero(bad)
-        read = int(values.notna().sum())
-        if texts is None or read < NUMBERS_AT_LEAST * (read + len(rows)):
-            raise ValueError(f"{path}: column {name!r} ({role}), row {rows[0] + first_line} "
-                             f"of the file: {column.iloc[rows[0]]!r} is not a number")
-        said = Counter(str(column.iloc[row]).strip() for row in rows)
-        firsts = {}
-        for row in rows:
-            firsts.setdefault(str(column.iloc[row]).strip(), int(row) + first_line)
-        texts.extend((text, count, firsts[text]) for text, count in said.most_common())
-    return values.to_numpy(dtype=np.float64)
-
-
-def status_note(role, texts):
-    """One line on the text cells a column's numbers held, read as gaps."""
-    shown = ", ".join(f"{text!r} x{count} (first at row {row})" for text, count, row
-                      in texts[:4])
-    more = f" and {len(texts) - 4} more" if len(texts) > 4 else ""
-    cells = sum(count for _, count, _ in texts)
-    return (f"{role} holds {cells} text cell{'s' if cells > 1 else ''} among its numbers "
-            f"({shown}{more}): a historian's status, not a value, read as a gap")
+    rows = np.flatnonzero((values.isna() & column.notna()).to_numpy())
+    if rows.size == 0:
+        return values.to_numpy(dtype=np.float64), []
+    read = int(values.notna().sum())
+    if not statuses_as_gaps or read < NUMBERS_AT_LEAST * (read + rows.size):
+        raise ValueError(f"{path}: column {name!r} ({role}), row {rows[0] + first_line} "
+                         f"of the file: {column.iloc[rows[0]]!r} is not a number")
+    texts = [str(column.iloc[row]).strip() for row in rows]
+    firsts = {}
+    for text, row in zip(texts, rows):
+        firsts.setdefault(text, int(row) + first_line)
+    statuses = [(text, count, firsts[text]) for text, count in Counter(texts).most_common()]
+    return values.to_numpy(dtype=np.float64), statuses
 
 
 def time_column(table, path, name):

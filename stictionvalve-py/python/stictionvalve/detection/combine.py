@@ -30,7 +30,8 @@ HAMMERSTEIN_LR = 30.0
 
 def hammerstein_passes(statistic):
     """The Hammerstein test's verdict: True, False, or None when it could not be read."""
-    return None if math.isnan(statistic) else statistic >= HAMMERSTEIN_LR
+    # bool: a numpy statistic would give numpy's bool, which `is True` never is.
+    return None if math.isnan(statistic) else bool(statistic >= HAMMERSTEIN_LR)
 
 
 def sticky(score, figures):

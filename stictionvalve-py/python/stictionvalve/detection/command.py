@@ -10,7 +10,7 @@ import math
 import sys
 
 from .. import PROCESSES
-from ..table import numeric_column, read_table, status_note, time_column
+from ..table import numbers_and_statuses, read_table, time_column
 from .record import Finding
 
 
@@ -46,6 +46,18 @@ def _span(pair):
     return f"{_number(low)}-{_number(high)}"
 
 
+def status_finding(role, statuses):
+    """The Finding of the text cells (text, count, first file row) a column's numbers held,
+    read as gaps."""
+    shown = ", ".join(f"{text!r} x{count} (first at row {row})" for text, count, row
+                      in statuses[:4])
+    more = f" and {len(statuses) - 4} more" if len(statuses) > 4 else ""
+    cells = sum(count for _, count, _ in statuses)
+    return Finding("status_text", f"{role} holds {cells} text cell{'s' if cells > 1 else ''} "
+                   f"among its numbers ({shown}{more}): a historian's status, not a value, "
+                   "read as a gap", float(cells))
+
+
 def report_lines(found):
     verdict = {True: "sticky", False: "not sticky", None: "cannot tell"}[found.stiction]
     lines = [f"verdict: {verdict} (score {_number(found.score)}): {found.reason}"]
@@ -71,23 +83,16 @@ def run(args):
     table = read_table(args.file)
     # With gaps interpolated, a historian's status text among the numbers is a gap, said; with
     # gaps refused, it is refused by row.
-    statuses = {}
-
-    def column(name, role):
-        texts = [] if args.gaps == "interpolate" else None
-        values = numeric_column(table, args.file, name, role, texts)
-        if texts:
-            statuses[role] = texts
-        return values
-
-    op, pv = column(args.op, "OP"), column(args.pv, "PV")
-    sp = column(args.sp, "SP") if args.sp else None
+    columns = {role: numbers_and_statuses(table, args.file, name, role,
+                                          statuses_as_gaps=args.gaps == "interpolate")
+               for role, name in (("OP", args.op), ("PV", args.pv), ("SP", args.sp)) if name}
+    op, pv = columns["OP"][0], columns["PV"][0]
+    sp = columns["SP"][0] if "SP" in columns else None
     stamps = time_column(table, args.file, args.time) if args.time else None
     found = detect(op, pv, args.ts, time=stamps, sp=sp, process=args.process,
                    op_range=args.op_range, gaps=args.gaps)
-    found.quality[:0] = [Finding("status_text", status_note(role, texts),
-                                 float(sum(count for _, count, _ in texts)))
-                         for role, texts in statuses.items()]
+    found.quality[:0] = [status_finding(role, statuses)
+                         for role, (_, statuses) in columns.items() if statuses]
     if args.json:
         print(json.dumps(found.as_dict(), indent=2))
     else:

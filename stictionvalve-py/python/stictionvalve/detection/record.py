@@ -23,8 +23,9 @@ MIN_SAMPLES = 100
 OP_RANGE_TOLERANCE = 1.0  # % of travel beyond 0-100 still read as percent
 # A spike: one or two samples in a row far outside the signal's range (beyond the quartiles by
 # SPIKE_FENCE times their spread, past Tukey's far-out fences at 3), and the samples around
-# them inside and in agreement: a transmitter's or a link's glitch to its range's end. A slip jump or a quantum's flicker
-# stays within the range. More than MAX_SPIKE_SHARE of the samples so is not glitches.
+# them inside and in agreement: a transmitter's or a link's glitch to its range's end. A slip
+# jump or a quantum's flicker stays within the range. More than MAX_SPIKE_SHARE of the samples
+# so is not glitches.
 SPIKE_FENCE = 5.0
 SPIKE_RETURN = 0.1  # the samples around a spike differ by at most this share of its height
 MAX_SPIKE_RUN = 2
@@ -137,20 +138,15 @@ def spikes(values):
     if not spread > 0:
         return np.array([], dtype=int)
     outside = (values < low - SPIKE_FENCE * spread) | (values > high + SPIKE_FENCE * spread)
+    edges = np.diff(np.r_[0, outside.astype(int), 0])
     found = []
-    k, n = 1, len(values)
-    while k < n - 1:
-        if outside[k] and not outside[k - 1]:
-            end = k
-            while end < n and outside[end]:
-                end += 1
-            # Back at once: the samples around agree, against how far the run went.
-            if end < n and end - k <= MAX_SPIKE_RUN:
-                went = np.max(np.abs(values[k:end] - values[k - 1]))
-                if abs(values[end] - values[k - 1]) <= SPIKE_RETURN * went:
-                    found.extend(range(k, end))
-            k = end
-        k += 1
+    for start, stop in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+        if start == 0 or stop == len(values) or stop - start > MAX_SPIKE_RUN:
+            continue
+        # Back at once: the samples around agree, against how far the run went.
+        went = np.max(np.abs(values[start:stop] - values[start - 1]))
+        if abs(values[stop] - values[start - 1]) <= SPIKE_RETURN * went:
+            found.extend(range(start, stop))
     return np.array(found, dtype=int)
 
 

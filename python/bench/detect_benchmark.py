@@ -32,7 +32,7 @@ BENCH_SEED = 2026
 KINDS = (("sticky", 0.45), ("clean", 0.2), ("external", 0.2), ("tuning", 0.15))
 ARTEFACTS = ("none", "compression", "quantisation", "cascade", "slow", "sp_steps")
 METHODS = ("oscillation", "horch_ccf", "horch_derivative", "bicoherence", "curve_fitting",
-           "hammerstein")
+           "hammerstein", "hammerstein_prediction")
 BANDS = [0.0, 1.0, 2.0, 4.0, 8.0, math.inf]
 
 

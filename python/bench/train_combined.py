@@ -34,16 +34,17 @@ TRAINING_SEED = 7001
 # not on the valve, and a model that learned it would not carry over to a plant.
 # The Hammerstein test is left out too: it is the verdict's second condition (`combine.sticky`),
 # not a figure to be weighed against the shape's.
+HAMMERSTEIN = ("hammerstein", "hammerstein_prediction")
 MODEL_FEATURES = tuple(n for n in features.NAMES
-                       if n not in ("regularity", "correlation", "hammerstein"))
+                       if n not in ("regularity", "correlation") + HAMMERSTEIN)
 L2 = 1.0
 OUT = (Path(__file__).resolve().parents[2] / "stictionvalve-py" / "python" / "stictionvalve"
        / "detection" / "combined_model.py")
 
 
 def examples(count, seed=TRAINING_SEED, samples=751):
-    """(figures of MODEL_FEATURES, labels, Hammerstein statistics) of the records that reach
-    the model."""
+    """(figures of MODEL_FEATURES, labels, the Hammerstein figures as dicts) of the records that
+    reach the model."""
     rows, labels, statistics = [], [], []
     for index in range(count):
         kind, _, record = draw_case(seed, index, samples)
@@ -57,8 +58,8 @@ def examples(count, seed=TRAINING_SEED, samples=751):
             continue
         rows.append([found.figures[name] for name in MODEL_FEATURES])
         labels.append(1.0 if record.sticky else 0.0)
-        statistics.append(found.figures["hammerstein"])
-    return np.array(rows, dtype=float), np.array(labels), np.array(statistics, dtype=float)
+        statistics.append({name: found.figures[name] for name in HAMMERSTEIN})
+    return np.array(rows, dtype=float), np.array(labels), statistics
 
 
 def fit(x, y):
@@ -96,12 +97,23 @@ def main():
         print(f"  {name:15s} {weight:+.3f}")
     # The verdict's threshold is chosen from these training records, never the benchmark's.
     scores = 1.0 / (1.0 + np.exp(-(theta[0] + z @ theta[1:])))
-    passes = np.array([combine.hammerstein_passes(s) is True for s in statistics])
+    seen = np.array([combine.valve_seen(s) for s in statistics])
     print("score threshold: sticky called (of the sticky), stiction-free called (of those), "
           "with the Hammerstein test")
     for threshold in (0.2, 0.3, 0.4, 0.5, 0.6):
-        called = (scores >= threshold) & passes
+        called = (scores >= threshold) & seen
         print(f"  {threshold:.1f}: {np.mean(called[y == 1]):.3f} {np.mean(called[y == 0]):.3f}")
+    print(f"the predicted Hammerstein test's threshold (either test, score >= "
+          f"{combine.STICTION_SCORE}): sticky called, stiction-free called (counts)")
+    simulated = np.array([combine.passes(s["hammerstein"], combine.HAMMERSTEIN_LR) is True
+                          for s in statistics])
+    predicted = np.array([s["hammerstein_prediction"] for s in statistics])
+    for threshold in (30.0, 60.0, 100.0, math.inf):
+        called = (scores >= combine.STICTION_SCORE) & (simulated | (predicted >= threshold))
+        print(f"  {threshold:g}: {int(called[y == 1].sum())} {int(called[y == 0].sum())}")
+    alone = (scores >= combine.STICTION_SCORE) & (predicted >= combine.HAMMERSTEIN_LR)
+    print(f"  the prediction alone at {combine.HAMMERSTEIN_LR:g}: {int(alone[y == 1].sum())} "
+          f"{int(alone[y == 0].sum())}")
 
 
 if __name__ == "__main__":

@@ -99,6 +99,56 @@ def test_aggressive_tuning_that_cycles_in_five_samples_is_linear_between_op_and_
     found = detect(op[::3], pv[::3], ts=3.0)
     assert found.cycle["oscillates"] and 4 < found.cycle["period_samples"] < 6
     assert _method(found, "hammerstein").verdict is False
+    assert _method(found, "hammerstein_prediction").verdict is False
+    assert found.stiction is False, (found.reason, found.methods)
+
+
+def level_loop(fs, fd, kc=2.0, ti=60.0, load_sd=0.1, seed=0, samples=2500):
+    """(op, pv) of PI + valve + an integrating process (a level: PV rises 0.05 a second per %
+    of MV above the outflow's 50 %, 2 s dead time) at 1 s, under an AR(1) load on the inflow
+    and a constant 0.5 % one; fs = fd = 0 is a linear valve."""
+    rng = np.random.default_rng(seed)
+    valve = RevisedValve(50.0, fs, fd)
+    pv, integral, load, delay = 50.0, 50.0, 0.0, 2
+    inputs = [0.0] * (delay + 1)
+    ops, pvs = [], []
+    for _ in range(samples):
+        error = 50.0 - pv
+        op = kc * error + integral
+        if 0 < op < 100:
+            integral += kc / ti * error
+        op = min(max(op, 0.0), 100.0)
+        mv = valve.sample(op) if fs > 0 else op
+        load = 0.9 * load + rng.normal(0, load_sd)
+        inputs.append(mv - 50.0 + 0.5 + load)
+        pv += 0.05 * inputs[-1 - delay]
+        ops.append(op)
+        pvs.append(pv + rng.normal(0, 0.02))
+    return np.array(ops[500:]), np.array(pvs[500:])
+
+
+def test_a_sticky_valve_in_a_level_loop_under_load_is_called_sticky():
+    # The load through the integrator is a random walk in PV: simulated from OP, PV is
+    # explained as well through a slow stable pole (the controller's inverse) as through the
+    # valve, and the loop was missed; predicted one step ahead, the valve is seen.
+    op, pv = level_loop(fs=3.0, fd=1.5)
+    found = detect(op, pv, ts=1.0, process="integrating", quantify_friction=False)
+    assert found.cycle["oscillates"]
+    assert _method(found, "hammerstein").verdict is False, _method(found, "hammerstein")
+    prediction = _method(found, "hammerstein_prediction")
+    assert prediction.verdict is True, prediction
+    assert found.stiction is True, (found.reason, found.methods)
+
+
+def test_a_level_loop_cycling_through_a_linear_valve_is_not_stiction():
+    # A PI controller on an integrator cycles with no valve at fault (integral action on an
+    # integrating process): the cycle is regular, and nothing between OP and PV is nonlinear.
+    op, pv = level_loop(fs=0.0, fd=0.0, ti=20.0)
+    found = detect(op, pv, ts=1.0, process="integrating", quantify_friction=False)
+    assert found.cycle["oscillates"]
+    assert _method(found, "hammerstein").verdict is False, _method(found, "hammerstein")
+    prediction = _method(found, "hammerstein_prediction")
+    assert prediction.verdict is False, prediction
     assert found.stiction is False, (found.reason, found.methods)
 
 
@@ -267,6 +317,6 @@ def test_the_hammerstein_verdict_is_a_python_bool_for_numpy_statistics():
     # threshold table once read 0.000 on every row so).
     from stictionvalve.detection import combine
 
-    assert combine.hammerstein_passes(np.float64(combine.HAMMERSTEIN_LR + 1)) is True
-    assert combine.hammerstein_passes(np.float64(combine.HAMMERSTEIN_LR - 1)) is False
-    assert combine.hammerstein_passes(np.float64("nan")) is None
+    assert combine.passes(np.float64(combine.HAMMERSTEIN_LR + 1), combine.HAMMERSTEIN_LR) is True
+    assert combine.passes(np.float64(combine.HAMMERSTEIN_LR - 1), combine.HAMMERSTEIN_LR) is False
+    assert combine.passes(np.float64("nan"), combine.HAMMERSTEIN_LR) is None

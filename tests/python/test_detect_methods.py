@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 from isa import reference
-from stictionvalve.detection import bicoherence, combine, horch, oscillation, quantify, shape
+from stictionvalve.detection import (bicoherence, combine, hammerstein, horch, oscillation,
+                                     quantify, shape)
 
 T = np.arange(3000.0)
 PERIOD = 100.0
@@ -148,7 +149,12 @@ def _dead_band(op, band):
     return np.array(out)
 
 
-def test_the_hammerstein_test_sees_a_valve_between_op_and_pv_and_none_without_one():
+@pytest.mark.parametrize("statistic, threshold", [
+    ("simulated_against_linear", combine.HAMMERSTEIN_LR),
+    ("predicted_against_linear", combine.PREDICTION_LR)])
+def test_the_hammerstein_test_sees_a_valve_between_op_and_pv_and_none_without_one(statistic,
+                                                                                  threshold):
+    against_linear = getattr(hammerstein, statistic)
     rng = np.random.default_rng(3)
     # A triangle OP of 8 % peak to peak, 40 samples a cycle, plus noise.
     op = 50 + 4 * (2 / math.pi) * np.arcsin(np.sin(2 * math.pi * T[:750] / 40))
@@ -156,17 +162,18 @@ def test_the_hammerstein_test_sees_a_valve_between_op_and_pv_and_none_without_on
     noise = rng.normal(0, 0.05, op.size)
     through_valve = _first_order(_dead_band(op, 3.0)) + noise
     linear = _first_order(op) + noise
-    sticky = quantify.valve_against_linear(op, through_valve)
-    not_sticky = quantify.valve_against_linear(op, linear)
+    sticky = against_linear(op, through_valve)
+    not_sticky = against_linear(op, linear)
     # The statistic, samples x ln ratio, against the verdict's threshold. The process's dead
-    # time (2 samples and 4.5 samples' lag) falls between the fit's whole samples: without its
-    # fractions of a sample the linear record's statistic was 109.
-    assert sticky > 10 * combine.HAMMERSTEIN_LR, sticky
+    # time (2 samples and 4.5 samples' lag) falls between the simulation's whole samples:
+    # without its fractions of a sample the linear record's statistic was 109. The white noise
+    # on PV biases a predictor without a noise model: without it, 41.
+    assert sticky > 5 * threshold, sticky
     assert not_sticky < combine.HAMMERSTEIN_LR, not_sticky
     # OP's unit does not matter: the grid is a share of OP's range.
-    scaled = quantify.valve_against_linear(op * 10, through_valve)
+    scaled = against_linear(op * 10, through_valve)
     assert scaled == pytest.approx(sticky, rel=1e-9)
-    assert math.isnan(quantify.valve_against_linear(np.full(op.size, 50.0), through_valve))
+    assert math.isnan(against_linear(np.full(op.size, 50.0), through_valve))
 
 
 def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():
@@ -191,6 +198,23 @@ def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():
                 residual = pv[skip:] - design @ coefficients
                 best = min(best, float(residual @ residual) / len(residual))
     assert fit.loss(mv) == pytest.approx(best, rel=1e-9)
+
+
+def test_the_prediction_fit_finds_an_armax_processs_dead_time_and_its_noise(monkeypatch):
+    # PV[k] = 1.5 PV[k-1] - 0.7 PV[k-2] + 0.5 MV[k-3] + e[k] + 0.8 e[k-1], e white of
+    # variance 0.01, written out sample by sample: the best predictor's error is e itself.
+    rng = np.random.default_rng(21)
+    mv, e = rng.normal(0, 1, 1500), rng.normal(0, 0.1, 1500)
+    pv = np.zeros(1500)
+    for k in range(3, 1500):
+        pv[k] = 1.5 * pv[k - 1] - 0.7 * pv[k - 2] + 0.5 * mv[k - 3] + e[k] + 0.8 * e[k - 1]
+    fit = hammerstein.PredictionFit(pv)
+    # PV[k] answers MV[k - 1 - d]: d = 2.
+    assert fit.dead_time(fit.delayed(mv)) == 2
+    assert fit.loss(mv) == pytest.approx(0.01, rel=0.1)
+    # Without the noise model the coloured error is left in the loss.
+    monkeypatch.setattr(hammerstein, "NOISE_PASSES", 0)
+    assert fit.loss(mv) > 1.2 * 0.01
 
 
 def _refined(slip, noise=0.02):

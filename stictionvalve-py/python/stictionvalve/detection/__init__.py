@@ -23,7 +23,7 @@ from ..extras import require
 
 require("fit", "stictionvalve.detect", ("scipy",))
 from .. import checked_process
-from . import bicoherence, combine, features, horch, oscillation, quantify, shape
+from . import bicoherence, combine, features, hammerstein, horch, oscillation, quantify, shape
 from .record import Finding, UnusableRecord, prepare
 
 # A cycle shorter than this many samples has no shape to read (a triangle and a sine of 3
@@ -119,11 +119,14 @@ def methods_on(figures, cycle, process):
                         nli > bicoherence.NLI_THRESHOLD, nli,
                         f"NLI > {bicoherence.NLI_THRESHOLD} (NGI = {figures['ngi']:.3g})",
                         bicoherence.REFERENCE))
-    statistic = figures["hammerstein"]
-    found.append(Method("hammerstein", combine.hammerstein_passes(statistic), statistic,
-                        f"samples x ln(L_linear / L_valve) >= {combine.HAMMERSTEIN_LR:g} (a sticky "
-                        "valve explains PV from OP better than a linear one)",
-                        quantify.REFERENCE_HAMMERSTEIN))
+    for name, threshold, fit in (("hammerstein", combine.HAMMERSTEIN_LR, "simulated"),
+                                 ("hammerstein_prediction", combine.PREDICTION_LR,
+                                  "predicted one step ahead")):
+        statistic = figures[name]
+        found.append(Method(name, combine.passes(statistic, threshold), statistic,
+                            f"samples x ln(L_linear / L_valve) >= {threshold:g} (a sticky valve "
+                            f"explains PV from OP better than a linear one; PV {fit})",
+                            hammerstein.REFERENCE))
     si = figures["si_pv"] if process == "integrating" else figures["si_op"]
     verdict = (None if math.isnan(si) or shape.NONE_BELOW <= si <= shape.STICTION_ABOVE
                else si > shape.STICTION_ABOVE)

@@ -5,10 +5,11 @@ writes `combined_model.py`; no real record was used to train or tune it).
 score = 1 / (1 + exp(-(b + sum_i w_i (x_i - m_i) / s_i))), with m_i and s_i the training
 records' mean and standard deviation of figure i; a figure the record cannot give (nan) counts
 as its mean, so adds nothing. The loop is called sticky when it oscillates (`oscillation`),
-the score reaches STICTION_SCORE and the Hammerstein test (`quantify.valve_against_linear`)
-reaches HAMMERSTEIN_LR: the shape of the cycle says stick-slip, and a sticky valve explains PV
-from OP better than a linear one (a cycle from aggressive tuning has a stick-slip shape when it
-is sampled slowly, but is linear between OP and PV).
+the score reaches STICTION_SCORE and the Hammerstein test (`hammerstein`) passes, with PV
+simulated from OP (HAMMERSTEIN_LR) or predicted one step ahead (PREDICTION_LR): the shape of
+the cycle says stick-slip, and a sticky valve explains PV from OP better than a linear one
+(a cycle from aggressive tuning has a stick-slip shape when it is sampled slowly, but is
+linear between OP and PV).
 """
 
 import math
@@ -17,27 +18,38 @@ from . import combined_model
 
 # Chosen on the training records (python/bench/train_combined.py prints the table), never the
 # benchmark's: of the 572 that cycle in 4 samples or more (outside loads a third each sines,
-# triangles and lagged square waves), with the Hammerstein test, 78 % of the sticky ones are
-# called sticky and 5.4 % of the stiction-free ones that cycle at 0.3; 74 % and 3.9 % at 0.4;
-# 82 % and 9.0 % at 0.2. Most stiction-free records do not cycle, so of them all it is less.
+# triangles and lagged square waves), with the Hammerstein test, 80 % of the sticky ones are
+# called sticky and 6.1 % of the stiction-free ones that cycle at 0.3; 78 % and 3.9 % at 0.4;
+# 84 % and 9.3 % at 0.2. Most stiction-free records do not cycle, so of them all it is less.
 STICTION_SCORE = 0.3
 
-# The Hammerstein test's threshold on samples x ln(L_linear / L_valve), chi-squared with two
-# degrees of freedom for a linear valve: 13.8 at p = 0.001; twice that, as the grid over S and
-# J and the process's misfit make the statistic larger than the chi-squared's.
+# The Hammerstein test's thresholds on samples x ln(L_linear / L_valve), chi-squared with two
+# degrees of freedom for a linear valve: 13.8 at p = 0.001. With PV simulated from OP, twice
+# that, as the grid over S and J and the process's misfit make the statistic larger than the
+# chi-squared's. With PV predicted, the test was added for what the simulation misses (level
+# loops under load), and at 30 its passes let through more stiction-free cycles than they
+# found sticky ones (either test at 30: 132 of the training's 162 sticky cycles and 28 of its
+# 410 stiction-free ones, against the simulation's 125 and 24; at 60, 130 and 25; at 100, 128
+# and 24; development seeds at 60: 83 of 98 and 14 of 256, against 79 and 14).
 HAMMERSTEIN_LR = 30.0
+PREDICTION_LR = 60.0
 
 
-def hammerstein_passes(statistic):
-    """The Hammerstein test's verdict: True, False, or None when it could not be read."""
+def passes(statistic, threshold):
+    """A Hammerstein statistic's verdict: True, False, or None when it could not be read."""
     # bool: a numpy statistic would give numpy's bool, which `is True` never is.
-    return None if math.isnan(statistic) else bool(statistic >= HAMMERSTEIN_LR)
+    return None if math.isnan(statistic) else bool(statistic >= threshold)
+
+
+def valve_seen(figures):
+    """Whether either fit of the Hammerstein test sees a valve between OP and PV."""
+    return (passes(figures.get("hammerstein", math.nan), HAMMERSTEIN_LR) is True
+            or passes(figures.get("hammerstein_prediction", math.nan), PREDICTION_LR) is True)
 
 
 def sticky(score, figures):
     """The combined verdict on a cycle's figures: the score and the Hammerstein test both."""
-    return (math.isfinite(score) and score >= STICTION_SCORE
-            and hammerstein_passes(figures.get("hammerstein", math.nan)) is True)
+    return math.isfinite(score) and score >= STICTION_SCORE and valve_seen(figures)
 
 
 def score(figures):

@@ -70,7 +70,7 @@ def report_lines(found):
                      f"samples {found.window[0]}-{found.window[1]} at {found.ts:g} s")
     for method in found.methods:
         said = {True: "stiction", False: "no stiction", None: "-"}[method.verdict]
-        lines.append(f"  {method.name:20s} {said:12s} {_number(method.value):>8s}  "
+        lines.append(f"  {method.name:22s} {said:12s} {_number(method.value):>8s}  "
                      f"({method.threshold}; {method.reference})")
     for finding in found.quality:
         lines.append(f"  data: {finding.note}")

@@ -12,9 +12,10 @@ period in samples:
   square-ish wave in PV (odd harmonics a ninth and a third of the fundamental), a cycle
   brought in from outside is closer to a sine (the bicoherence sees only even harmonics, so
   a symmetric square wave has none);
-- hammerstein: the Hammerstein test's statistic, samples x ln(L_linear / L_valve), how much
-  better a sticky valve than a linear one explains PV from OP (`quantify.valve_against_linear`;
-  the verdict's second condition, not a figure of the combined model);
+- hammerstein, hammerstein_prediction: the Hammerstein test's statistics, samples x
+  ln(L_linear / L_valve), how much better a sticky valve than a linear one explains PV from OP,
+  PV simulated from MV and predicted one step ahead (`hammerstein`; the verdict's second
+  condition, not figures of the combined model);
 - spectral_phase: |angle| of OP against -PV at the cycle's frequency (the cross-spectrum's
   phase, pi/2 when OP is PV's integral, 0 when OP mirrors PV), Horch's idea read from the
   spectrum rather than from zero crossings.
@@ -24,10 +25,11 @@ import math
 
 import numpy as np
 
-from . import bicoherence, horch, oscillation, quantify, shape
+from . import bicoherence, hammerstein, horch, oscillation, shape
 
 NAMES = ("regularity", "correlation", "ccf_phase", "rho_1", "rho_2", "ngi", "nli", "si_op",
-         "si_pv", "harmonics_op", "harmonics_pv", "spectral_phase", "hammerstein")
+         "si_pv", "harmonics_op", "harmonics_pv", "spectral_phase", "hammerstein",
+         "hammerstein_prediction")
 
 
 def shape_index(signal, period):
@@ -83,4 +85,5 @@ def figures(op, y, period, regularity, correlation):
             "harmonics_op": harmonic_ratio(op_s, period),
             "harmonics_pv": harmonic_ratio(y_s, period),
             "spectral_phase": spectral_phase(op_s, y_s, period),
-            "hammerstein": quantify.valve_against_linear(op, y)}
+            "hammerstein": hammerstein.simulated_against_linear(op, y),
+            "hammerstein_prediction": hammerstein.predicted_against_linear(op, y)}

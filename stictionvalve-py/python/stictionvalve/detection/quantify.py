@@ -11,9 +11,10 @@ each pole a = exp(-1 / tau) on a grid of time constants (or a = 1, integrating) 
 time d + f (whole and fractional samples), x = MV filtered by 1 / (1 - a q^-1) and delayed by
 d + f, and PV = K x + c by least squares. The process is physical by construction (a stable
 pole in (0, 1) or the integrator, a dead time >= 0, the gain's sign as the record gives it).
-The loss is the least mean squared residual over poles and dead times. The same fit, against a
-linear valve, is the Hammerstein test (`valve_against_linear`). How sure S and J are is the span
-of the grid points whose loss is near the least (`INTERVAL_LR`): the ranges of `refine`.
+The loss is the least mean squared residual over poles and dead times. How sure S and J are
+is the span of the grid points whose loss is near the least (`INTERVAL_LR`): the ranges of
+`refine`. The same fit against a linear valve is one of the Hammerstein test's two
+(`hammerstein`: is there a valve at all).
 
 J stops at S (fd = (S - J) / 2 >= 0, a kinetic friction that does not push the stem past OP):
 an overshooting valve (J > S, which the models allow) reads as J = S. With J allowed up to
@@ -72,11 +73,6 @@ UNSEEN_TRAVEL = 1.5
 # development records, the true J on 33 %. Chosen so about nine in ten fall inside (seeds 4040
 # and 5050, `python/bench/quantify_benchmark.py`), checked on seed 6060.
 INTERVAL_LR = 400.0
-REFERENCE_HAMMERSTEIN = ("Srinivasan, Rengaswamy, Narasimhan, Miller, Ind. Eng. Chem. Res. 44 "
-                         "(2005) 6719-6728")
-# The Hammerstein test's grid: S as a share of OP's range, and J / S.
-LR_STICK_SHARES = np.geomspace(0.02, 2.0, 21)
-LR_SLIP_RATIOS = (0.0, 0.25, 0.5, 0.75, 1.0)
 
 
 def _regressor(mv, pole):
@@ -130,38 +126,6 @@ class ProcessFit:
         tiny = 1e-12 * max(float(squares.max()), 1e-300)
         explained = np.where(xx > tiny, xy * xy / np.where(xx > tiny, xx, 1.0), 0.0)
         return (yy - float(explained.max())) / m
-
-
-def valve_against_linear(op, pv):
-    """samples x ln(L_linear / L_valve) (nan when OP never moves): how much better PV is
-    explained from OP through a sticky valve than through a linear one, the Hammerstein test of
-    Srinivasan, Rengaswamy, Narasimhan and Miller (Ind. Eng. Chem. Res. 44, 2005, 6719-6728),
-    read as a likelihood ratio, chi-squared with two degrees of freedom (S and J) when the valve
-    is linear; samples are the residuals a loss averages. L is the output-error loss of
-    `ProcessFit` over poles (the integrator too: the process type is not assumed) and dead
-    times; L_valve the least over a grid of S (2-200 % of OP's range in the window, so OP's
-    unit does not matter) and J / S. Stiction is a nonlinearity between OP and PV, so a cycle
-    that the linear valve explains as well (aggressive tuning) is not stiction's; an
-    oscillating load can also be fitted better by a valve (its dead band delays OP's answer),
-    so the test is necessary, not sufficient.
-    """
-    op = np.asarray(op, dtype=float)
-    spread = float(np.ptp(op))
-    if not spread > 0:
-        return math.nan
-    # OP mapped onto 25-75 % (the valve models clip at 0 and 100 %): the figure is the same
-    # in any unit of OP.
-    op = np.ascontiguousarray(25.0 + 50.0 * (op - np.min(op)) / spread)
-    processes = ProcessFit(pv, None)
-    linear = processes.loss(op)
-    valve = math.inf
-    for s in 50.0 * LR_STICK_SHARES:
-        for ratio in LR_SLIP_RATIOS:
-            mv, _ = _simulate(op, s * (1 + ratio) / 2, s * (1 - ratio) / 2, "revised", 1.0)
-            valve = min(valve, processes.loss(mv))
-    if not (linear > 0 and valve > 0):
-        return math.nan
-    return processes.samples * math.log(linear / valve)
 
 
 def refine(op, pv, s_apparent, process):

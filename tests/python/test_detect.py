@@ -15,6 +15,15 @@ from stictionvalve.detection.record import interpolate_held, repeated_share, spi
 from isa.reference import RevisedValve
 
 
+def pi_step(error, integral, kc, integral_gain):
+    """(OP, integral) of a PI controller one sample on; the integral holds while OP is at a
+    limit (anti-windup)."""
+    op = kc * error + integral
+    if 0 < op < 100:
+        integral += integral_gain * error
+    return min(max(op, 0.0), 100.0), integral
+
+
 def plain_loop(fs, fd, samples=2500, ts=1.0, outside=None, load_sd=0.02, seed=0, detune=1.0):
     """(op, pv) of PI + valve + FOPDT (K 1.5, tau 20 s, theta 3 s) at ts; `outside` is
     (amplitude %, period s) of a sinusoidal load at the process input; fs = fd = 0 is a
@@ -28,11 +37,7 @@ def plain_loop(fs, fd, samples=2500, ts=1.0, outside=None, load_sd=0.02, seed=0,
     inputs = [50.0] * (delay + 1)
     ops, pvs = [], []
     for k in range(samples):
-        error = 75.0 - pv
-        op = kc * error + integral
-        if 0 < op < 100:
-            integral += kc * ts / ti * error
-        op = min(max(op, 0.0), 100.0)
+        op, integral = pi_step(75.0 - pv, integral, kc, kc * ts / ti)
         mv = valve.sample(op) if fs > 0 else op
         load = 0.9 * load + rng.normal(0, load_sd)
         # A constant 1 % load at the process input: a stuck valve leaves an error to act on.
@@ -113,11 +118,7 @@ def level_loop(fs, fd, kc=2.0, ti=60.0, load_sd=0.1, seed=0, samples=2500):
     inputs = [0.0] * (delay + 1)
     ops, pvs = [], []
     for _ in range(samples):
-        error = 50.0 - pv
-        op = kc * error + integral
-        if 0 < op < 100:
-            integral += kc / ti * error
-        op = min(max(op, 0.0), 100.0)
+        op, integral = pi_step(50.0 - pv, integral, kc, kc / ti)
         mv = valve.sample(op) if fs > 0 else op
         load = 0.9 * load + rng.normal(0, load_sd)
         inputs.append(mv - 50.0 + 0.5 + load)
@@ -127,29 +128,23 @@ def level_loop(fs, fd, kc=2.0, ti=60.0, load_sd=0.1, seed=0, samples=2500):
     return np.array(ops[500:]), np.array(pvs[500:])
 
 
-def test_a_sticky_valve_in_a_level_loop_under_load_is_called_sticky():
-    # The load through the integrator is a random walk in PV: simulated from OP, PV is
-    # explained as well through a slow stable pole (the controller's inverse) as through the
-    # valve, and the loop was missed; predicted one step ahead, the valve is seen.
-    op, pv = level_loop(fs=3.0, fd=1.5)
+# A sticky valve: the load through the integrator is a random walk in PV; simulated from OP,
+# PV is explained as well through a slow stable pole (the controller's inverse) as through the
+# valve, and the loop was missed; predicted one step ahead, the valve is seen. A linear valve
+# under a faster integral action: a PI controller on an integrator cycles with no valve at
+# fault, and nothing between OP and PV is nonlinear.
+@pytest.mark.parametrize("fs, fd, ti, valve_predicted", [(3.0, 1.5, 60.0, True),
+                                                         (0.0, 0.0, 20.0, False)],
+                         ids=["sticky valve", "linear valve"])
+def test_a_level_loop_under_load_is_called_sticky_for_its_valve_alone(fs, fd, ti,
+                                                                       valve_predicted):
+    op, pv = level_loop(fs=fs, fd=fd, ti=ti)
     found = detect(op, pv, ts=1.0, process="integrating", quantify_friction=False)
     assert found.cycle["oscillates"]
     assert _method(found, "hammerstein").verdict is False, _method(found, "hammerstein")
     prediction = _method(found, "hammerstein_prediction")
-    assert prediction.verdict is True, prediction
-    assert found.stiction is True, (found.reason, found.methods)
-
-
-def test_a_level_loop_cycling_through_a_linear_valve_is_not_stiction():
-    # A PI controller on an integrator cycles with no valve at fault (integral action on an
-    # integrating process): the cycle is regular, and nothing between OP and PV is nonlinear.
-    op, pv = level_loop(fs=0.0, fd=0.0, ti=20.0)
-    found = detect(op, pv, ts=1.0, process="integrating", quantify_friction=False)
-    assert found.cycle["oscillates"]
-    assert _method(found, "hammerstein").verdict is False, _method(found, "hammerstein")
-    prediction = _method(found, "hammerstein_prediction")
-    assert prediction.verdict is False, prediction
-    assert found.stiction is False, (found.reason, found.methods)
+    assert prediction.verdict is valve_predicted, prediction
+    assert found.stiction is valve_predicted, (found.reason, found.methods)
 
 
 def test_a_cycle_of_fewer_than_four_samples_cannot_tell():

@@ -34,7 +34,7 @@ TRAINING_SEED = 7001
 # not on the valve, and a model that learned it would not carry over to a plant.
 # The Hammerstein test is left out too: it is the verdict's second condition (`combine.sticky`),
 # not a figure to be weighed against the shape's.
-HAMMERSTEIN = ("hammerstein", "hammerstein_prediction")
+HAMMERSTEIN = tuple(name for name, _, _ in combine.HAMMERSTEIN_FITS)
 MODEL_FEATURES = tuple(n for n in features.NAMES
                        if n not in ("regularity", "correlation") + HAMMERSTEIN)
 L2 = 1.0

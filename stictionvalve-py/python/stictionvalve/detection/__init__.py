@@ -119,9 +119,7 @@ def methods_on(figures, cycle, process):
                         nli > bicoherence.NLI_THRESHOLD, nli,
                         f"NLI > {bicoherence.NLI_THRESHOLD} (NGI = {figures['ngi']:.3g})",
                         bicoherence.REFERENCE))
-    for name, threshold, fit in (("hammerstein", combine.HAMMERSTEIN_LR, "simulated"),
-                                 ("hammerstein_prediction", combine.PREDICTION_LR,
-                                  "predicted one step ahead")):
+    for name, threshold, fit in combine.HAMMERSTEIN_FITS:
         statistic = figures[name]
         found.append(Method(name, combine.passes(statistic, threshold), statistic,
                             f"samples x ln(L_linear / L_valve) >= {threshold:g} (a sticky valve "

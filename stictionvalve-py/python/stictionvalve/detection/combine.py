@@ -33,6 +33,9 @@ STICTION_SCORE = 0.3
 # and 24; development seeds at 60: 83 of 98 and 14 of 256, against 79 and 14).
 HAMMERSTEIN_LR = 30.0
 PREDICTION_LR = 60.0
+# The test's two fits: (figure, threshold, how PV is read).
+HAMMERSTEIN_FITS = (("hammerstein", HAMMERSTEIN_LR, "simulated"),
+                    ("hammerstein_prediction", PREDICTION_LR, "predicted one step ahead"))
 
 
 def passes(statistic, threshold):
@@ -43,8 +46,8 @@ def passes(statistic, threshold):
 
 def valve_seen(figures):
     """Whether either fit of the Hammerstein test sees a valve between OP and PV."""
-    return (passes(figures.get("hammerstein", math.nan), HAMMERSTEIN_LR) is True
-            or passes(figures.get("hammerstein_prediction", math.nan), PREDICTION_LR) is True)
+    return any(passes(figures.get(name, math.nan), threshold) is True
+               for name, threshold, _ in HAMMERSTEIN_FITS)
 
 
 def sticky(score, figures):

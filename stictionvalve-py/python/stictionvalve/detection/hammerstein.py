@@ -35,11 +35,10 @@ import math
 import numpy as np
 
 from .._native import simulate as _simulate
-from .quantify import ProcessFit
+from .quantify import ProcessFit, explained, longest_delay
 
 REFERENCE = ("Srinivasan, Rengaswamy, Narasimhan, Miller, Ind. Eng. Chem. Res. 44 (2005) "
              "6719-6728")
-MAX_DELAY = 10  # samples
 # A(q)'s order: a second-order process, so a lag that falls between two samples can be
 # fitted by the linear valve too (ARX: with one, 123 of the training's sticky cycles and 15
 # stiction-free ones; with two, 126 and 17; with four and two taps of MV, 119 and 13).
@@ -58,12 +57,11 @@ class PredictionFit:
     """The least mean squared one-step prediction error of PV for each MV: `loss(mv)`."""
 
     def __init__(self, pv):
-        self.pv = np.asarray(pv, dtype=float)
-        n = len(self.pv)
-        self.max_delay = max(1, min(MAX_DELAY, n // 20))
+        pv = np.asarray(pv, dtype=float)
+        self.max_delay = longest_delay(len(pv))
         self.skip = self.max_delay + ORDER
-        self.target = self.pv[self.skip:]
-        past = [self.pv[self.skip - i:n - i] for i in range(1, ORDER + 1)]
+        self.target = pv[self.skip:]
+        past = [pv[self.skip - i:len(pv) - i] for i in range(1, ORDER + 1)]
         self.regressors = np.column_stack([np.ones_like(self.target)] + past)
         # For the dead time: PV's past and the constant are the same for every MV, so they
         # are projected out once and each delayed MV is one regressor against the rest.
@@ -89,9 +87,7 @@ class PredictionFit:
         squares = np.einsum("ij,ij->i", projected, projected)
         cross = projected @ self.residual
         tiny = 1e-12 * max(float(squares.max()), 1e-300)
-        explained = np.where(squares > tiny, cross * cross / np.where(squares > tiny, squares,
-                                                                      1.0), 0.0)
-        return int(np.argmax(explained))
+        return int(np.argmax(explained(cross, squares, tiny)))
 
     def loss(self, mv):
         """The mean squared prediction error of the ARMAX fit at MV's best dead time: least

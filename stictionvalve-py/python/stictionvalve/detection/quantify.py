@@ -75,6 +75,19 @@ UNSEEN_TRAVEL = 1.5
 INTERVAL_LR = 400.0
 
 
+def longest_delay(samples):
+    """The longest dead time a fit of `samples` tries, in samples."""
+    return max(1, min(MAX_DELAY, samples // 20))
+
+
+def explained(cross, squares, floor):
+    """cross^2 / squares, the squares a least-squares gain takes off the residual, for each
+    candidate regressor (0 where its squares are at most `floor`: a regressor that never
+    moves explains nothing)."""
+    moving = squares > floor
+    return np.where(moving, cross * cross / np.where(moving, squares, 1.0), 0.0)
+
+
 def _regressor(mv, pole):
     if pole < 1:
         return lfilter([1.0], [1.0, -pole], mv - mv[0])
@@ -87,7 +100,7 @@ class ProcessFit:
 
     def __init__(self, pv, process):
         self.pv = np.asarray(pv, dtype=float)
-        self.max_delay = max(1, min(MAX_DELAY, len(pv) // 20))
+        self.max_delay = longest_delay(len(pv))
         stable = [math.exp(-1.0 / tau) for tau in TIME_CONSTANTS]
         self.poles = {"integrating": [1.0], None: stable + [1.0]}.get(process, stable)
 
@@ -124,8 +137,7 @@ class ProcessFit:
         xx = (a * a * squares[:, None, :-1] + 2 * a * b * neighbours[:, None]
               + b * b * squares[:, None, 1:] - m * mean * mean)
         tiny = 1e-12 * max(float(squares.max()), 1e-300)
-        explained = np.where(xx > tiny, xy * xy / np.where(xx > tiny, xx, 1.0), 0.0)
-        return (yy - float(explained.max())) / m
+        return (yy - float(explained(xy, xx, tiny).max())) / m
 
 
 def refine(op, pv, s_apparent, process):

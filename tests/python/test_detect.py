@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from stictionvalve import detect
 from stictionvalve.detection import UnusableRecord
-from stictionvalve.detection.record import interpolate_held, repeated_share, spikes
+from stictionvalve.detection.record import interpolate_held, quantum_of, repeated_share, spikes
 
 from isa.reference import RevisedValve
 
@@ -216,11 +216,25 @@ def test_spikes_in_pv_are_found_named_and_mended():
     assert found.S == pytest.approx(clean.S, rel=0.05)
 
 
-def test_quantisation_is_found():
+def test_quantisation_is_found_and_its_repeats_are_not_read_as_compression():
     op, pv = plain_loop(fs=3.0, fd=1.5)
-    found = detect(op, np.round(pv / 0.5) * 0.5, ts=1.0)
+    stepped = np.round(pv / 0.5) * 0.5  # 5 levels: 87 % of the samples repeat the one before
+    found = detect(op, stepped, ts=1.0)
     quantised = [q for q in found.quality if q.kind == "quantisation"]
     assert quantised and quantised[0].value == pytest.approx(0.5)
+    assert "kept as recorded" in quantised[0].note
+    assert not [q for q in found.quality if q.kind == "compression"]
+    # PV as recorded: every sample on the grid, none interpolated between two levels.
+    assert np.allclose(found.signals["pv"] / 0.5, np.round(found.signals["pv"] / 0.5))
+    assert found.stiction is True
+
+
+def test_only_values_on_one_grid_read_as_quantised():
+    assert quantum_of(np.tile([0.0, 0.5, 1.5, 1.0], 50)) == pytest.approx(0.5)
+    # As few distinct values, held as compression holds them: no common step.
+    held = np.repeat(np.random.default_rng(1).normal(0, 1, 12), 20)
+    assert quantum_of(held) is None
+    assert quantum_of(np.arange(200.0)) is None  # every value distinct
 
 
 def test_op_outside_percent_is_reported_not_clipped_and_op_range_scales_it():

@@ -5,7 +5,8 @@ compressed (the last stored value repeats until the signal leaves a dead band), 
 quantised, a transmitter can be dead or glitch (a sample or two far outside the range), OP can
 be in another range than 0-100 %. Each of these is found, written into `quality` as a Finding,
 and either mended (compression: linear interpolation between the stored points, as Thornhill,
-Choudhury and Shah, Control Eng. Practice 2004, recommend for compressed data; irregular
+Choudhury and Shah, Control Eng. Practice 2004, recommend for compressed data, unless the
+repeats are a quantised PV's, which is kept as recorded; irregular
 stamps: resampled; short gaps and spikes: interpolated) or reported as the reason the record
 cannot tell. `UnusableRecord` (a ValueError) is raised only for input that is not a record at
 all (wrong shapes, no sample period).
@@ -17,6 +18,9 @@ import numpy as np
 
 COMPRESSED_SHARE = 0.3  # repeats above this share are read as historian compression
 QUANTISED_LEVELS = 0.1  # fewer distinct values than this share of the samples
+# Quantised values lie on a grid: every step between two levels is a whole number of the
+# smallest, to within this share of it (a compressed signal holds arbitrary values).
+QUANTUM_TOLERANCE = 0.05
 MOVING_SP_SHARE = 0.3  # a set point that changes on more samples than this moves
 MAX_GAP_SHARE = 0.2
 MIN_SAMPLES = 100
@@ -213,12 +217,33 @@ def _compression(values, name, quality):
     return interpolate_held(values)
 
 
-def _quantisation(values, name, quality):
+def quantum_of(values):
+    """The step of a quantised signal (few distinct values, all on one grid), or None."""
     levels = np.unique(values)
-    if len(levels) < QUANTISED_LEVELS * len(values) and len(levels) > 1:
-        quantum = float(np.min(np.diff(levels)))
-        quality.append(Finding("quantisation", f"{name} takes {len(levels)} distinct values "
-                               f"(steps of {quantum:.3g}): quantised", quantum))
+    if not 1 < len(levels) < QUANTISED_LEVELS * len(values):
+        return None
+    steps = np.diff(levels)
+    quantum = float(np.min(steps))
+    multiples = steps / quantum
+    if np.max(np.abs(multiples - np.round(multiples))) > QUANTUM_TOLERANCE:
+        return None
+    return quantum
+
+
+def _quantisation(values, name, quality):
+    """Whether `values` are quantised (said in `quality`). Their repeats are then the
+    quantisation's: interpolating between the level changes, as for compression, would move
+    each change to the start of a ramp and shift the cycle by up to a step's dwell (on the
+    development records, sticky quantised loops whose cycle the test then missed)."""
+    quantum = quantum_of(values)
+    if quantum is None:
+        return False
+    levels = len(np.unique(values))
+    kept = (", kept as recorded (its repeats are the steps', not compression)"
+            if repeated_share(values) > COMPRESSED_SHARE else "")
+    quality.append(Finding("quantisation", f"{name} takes {levels} distinct values (steps of "
+                           f"{quantum:.3g}): quantised{kept}", quantum))
+    return True
 
 
 def _dead(values, name):
@@ -288,8 +313,8 @@ def prepare(op, pv, ts=None, *, time=None, sp=None, op_range=None, gaps="interpo
         quality.append(Finding("frozen_pv", f"PV holds one value for {run} samples in a row "
                                f"({run / len(pv):.0%} of the record): a frozen transmitter or "
                                "a stopped historian tag?", float(run)))
-    _quantisation(pv, "PV", quality)
-    pv = _compression(pv, "PV", quality)
+    if not _quantisation(pv, "PV", quality):
+        pv = _compression(pv, "PV", quality)
     op = _compression(op, "OP", quality)
     if op_range is not None:
         low, high = (float(v) for v in op_range)

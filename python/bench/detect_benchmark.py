@@ -8,9 +8,12 @@ The records (`draw_case`, seed BENCH_SEED, held out from the combined model's tr
 751 samples each (the issue's records), sampled every 1-60 s, of four kinds:
 - sticky: the sweep's loop with its valve's S log-uniform in 0.5-10 % and J / S in 0.2-1;
 - clean: the same loops with a linear valve (the sweep's load and measurement noise only);
-- external: a linear valve and an outside oscillating load (1-8 % of travel, 12-120 samples a
-  period), a sine, a triangle or an upstream sticky valve's lagged square wave, a third each:
-  what a detector must not call stiction;
+- external: a linear valve and an outside oscillating load (1-8 % of travel, 4-120 samples a
+  period, log-uniform), a sine, a triangle or an upstream sticky valve's lagged square wave, a
+  third each: what a detector must not call stiction. A third of the periods are under 12
+  samples, where a cycle's shape is barely read; the sweep's own draw (`plant`) and the
+  combined model's training records (`train_combined.training_period`) have none there (12-120
+  uniform), so the benchmark measures what that leaves (its table of outside loads by period);
 - tuning: a linear valve and the controller's gain at 75-95 % of the loop's gain margin;
 and one artefact each: none, historian compression (a dead band of 5-40 % of the signal's
 standard deviation), PV quantisation (0.1, 0.5 or 1 PV unit), a cascade set point moving on
@@ -34,6 +37,8 @@ ARTEFACTS = ("none", "compression", "quantisation", "cascade", "slow", "sp_steps
 METHODS = ("oscillation", "horch_ccf", "horch_derivative", "bicoherence", "curve_fitting",
            "hammerstein", "hammerstein_prediction")
 BANDS = [0.0, 1.0, 2.0, 4.0, 8.0, math.inf]
+# The outside loads' periods, samples a period, as the report's rows (name, lowest).
+EXTERNAL_PERIODS = (("12-120", 12.0), ("4-12", 0.0))
 
 
 @dataclass
@@ -51,11 +56,18 @@ class Case:
     detection: object
     seconds: float
     shape: str = ""  # the outside load's wave, for the external kind
+    external_period: str = ""  # the outside load's period in samples, as a band
 
 
-def draw_case(seed, index, samples, kind=None):
+def outside_period(rng):
+    """The benchmark's outside load period, samples: log-uniform in 4-120."""
+    return math.exp(rng.uniform(math.log(4.0), math.log(120.0)))
+
+
+def draw_case(seed, index, samples, kind=None, external_period=outside_period):
     """(kind, artefact, PlantRecord) of record `index`; `kind` given, the record is of that
-    kind, with the rest drawn as for any record."""
+    kind, with the rest drawn as for any record; `external_period(rng)` draws the outside
+    load's period in samples."""
     rng = np.random.default_rng(np.random.SeedSequence([seed, index, 2]))
     drawn = KINDS[int(rng.choice(len(KINDS), p=[p for _, p in KINDS]))][0]
     kind = kind or drawn
@@ -71,7 +83,7 @@ def draw_case(seed, index, samples, kind=None):
     elif artefact == "slow":
         options["every"] = 60
     if kind == "external":
-        per_period = float(rng.uniform(12, 120))
+        per_period = float(external_period(rng))
         options["external"] = (float(rng.uniform(1.0, 8.0)), per_period * options["every"])
         options["external_shape"] = str(rng.choice(EXTERNAL_SHAPES))
     friction = None
@@ -100,9 +112,13 @@ def study(count=240, seed=BENCH_SEED, samples=751):
         seconds = time.perf_counter() - started
         spec = record.spec
         shape = record.artefacts.external_shape if kind == "external" else ""
+        period = ""
+        if kind == "external":
+            samples_a_period = record.artefacts.external[1] / record.ts
+            period = next(name for name, low in EXTERNAL_PERIODS if samples_a_period >= low)
         cases.append(Case(index, kind, artefact, spec.process, record.sticky, oscillates,
                           spec.J / spec.sigma_load, spec.S, spec.J, record.ts, found, seconds,
-                          shape))
+                          shape, period))
     return cases
 
 
@@ -292,6 +308,9 @@ def section(out_dir, count=240):
         "By process:", breakdown(asked, "process", ("fopdt", "integrating")),
         "Outside loads by their wave (an upstream sticky valve's square wave is the look-alike):",
         breakdown([c for c in cases if c.kind == "external"], "shape", EXTERNAL_SHAPES),
+        "Outside loads by their period in samples (under 12, a cycle's shape is barely read):",
+        breakdown([c for c in cases if c.kind == "external"], "external_period",
+                  [name for name, _ in reversed(EXTERNAL_PERIODS)]),
         "Sticky records by J / sigma_load (how far the slip jump stands out of the load):",
         band_table(cases),
         "![combined score by kind](detect_scores.png)", *examples,
@@ -305,6 +324,8 @@ def main():
     cases = study(count, seed)
     print(method_table(scored(cases)))
     print(breakdown(cases, "kind", [k for k, _ in KINDS]))
+    print(breakdown([c for c in cases if c.kind == "external"], "external_period",
+                    [name for name, _ in reversed(EXTERNAL_PERIODS)]))
     print(targets(cases))
 
 

@@ -38,6 +38,18 @@ HAMMERSTEIN = tuple(name for name, _, _ in combine.HAMMERSTEIN_FITS)
 MODEL_FEATURES = tuple(n for n in features.NAMES
                        if n not in ("regularity", "correlation") + HAMMERSTEIN)
 L2 = 1.0
+
+
+def training_period(rng):
+    """The training records' outside load period, samples: uniform in 12-120, not the
+    benchmark's 4-120. Trained with the benchmark's periods, the model gave textbook sticky
+    cycles (tests/python/test_detect.py's plain loops, 1 s, 800-2500 samples) scores of
+    0.34-0.60 against 0.54-0.80 and missed the sticky level loop under load, for 18 false
+    alarms against 24 of the development seeds' 998 stiction-free records (4040, 3033, 5050; a
+    third of their outside loads under 12 samples a period) and one sticky cycle fewer found
+    of 101 readable: the shape of a cycle of 4-12 samples is barely read, and learning it there
+    moved the weights for every cycle."""
+    return rng.uniform(12, 120)
 OUT = (Path(__file__).resolve().parents[2] / "stictionvalve-py" / "python" / "stictionvalve"
        / "detection" / "combined_model.py")
 
@@ -47,7 +59,7 @@ def examples(count, seed=TRAINING_SEED, samples=751):
     reach the model."""
     rows, labels, statistics = [], [], []
     for index in range(count):
-        kind, _, record = draw_case(seed, index, samples)
+        kind, _, record = draw_case(seed, index, samples, external_period=training_period)
         found = detect(record.op, record.pv, time=record.time, quantify_friction=False)
         # The model decides only on records that pass the oscillation test (the verdict's
         # gate), so it learns on those alone.

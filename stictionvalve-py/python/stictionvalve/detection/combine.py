@@ -17,10 +17,10 @@ import math
 from . import combined_model
 
 # Chosen on the training records (python/bench/train_combined.py prints the table), never the
-# benchmark's: of the 572 that cycle in 4 samples or more (outside loads a third each sines,
+# benchmark's: of the 576 that cycle in 4 samples or more (outside loads a third each sines,
 # triangles and lagged square waves), with the Hammerstein test, 80 % of the sticky ones are
-# called sticky and 6.1 % of the stiction-free ones that cycle at 0.3; 78 % and 3.9 % at 0.4;
-# 84 % and 9.3 % at 0.2. Most stiction-free records do not cycle, so of them all it is less.
+# called sticky and 5.6 % of the stiction-free ones that cycle at 0.3; 77 % and 3.6 % at 0.4;
+# 84 % and 9.0 % at 0.2. Most stiction-free records do not cycle, so of them all it is less.
 STICTION_SCORE = 0.3
 
 # The Hammerstein test's thresholds on samples x ln(L_linear / L_valve), chi-squared with two
@@ -28,9 +28,9 @@ STICTION_SCORE = 0.3
 # that, as the grid over S and J and the process's misfit make the statistic larger than the
 # chi-squared's. With PV predicted, the test was added for what the simulation misses (level
 # loops under load), and at 30 its passes let through more stiction-free cycles than they
-# found sticky ones (either test at 30: 132 of the training's 162 sticky cycles and 28 of its
-# 410 stiction-free ones, against the simulation's 125 and 24; at 60, 130 and 25; at 100, 128
-# and 24; development seeds at 60: 83 of 98 and 14 of 256, against 79 and 14).
+# found sticky ones (either test at 30: 134 of the training's 164 sticky cycles and 27 of its
+# 412 stiction-free ones, against the simulation's 127 and 23; at 60, 132 and 23; at 100, 130
+# and 23; development seeds at 60: 83 of 98 and 14 of 256, against 79 and 14).
 HAMMERSTEIN_LR = 30.0
 PREDICTION_LR = 60.0
 # The test's two fits: (figure, threshold, how PV is read).

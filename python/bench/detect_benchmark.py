@@ -37,8 +37,12 @@ ARTEFACTS = ("none", "compression", "quantisation", "cascade", "slow", "sp_steps
 METHODS = ("oscillation", "horch_ccf", "horch_derivative", "bicoherence", "curve_fitting",
            "hammerstein", "hammerstein_prediction")
 BANDS = [0.0, 1.0, 2.0, 4.0, 8.0, math.inf]
-# The outside loads' periods, samples a period, as the report's rows (name, lowest).
-EXTERNAL_PERIODS = (("12-120", 12.0), ("4-12", 0.0))
+# The outside loads' periods, samples of the record: log-uniform over OUTSIDE_PERIOD, reported
+# below and above SHORT_PERIOD (where a cycle's shape is barely read).
+OUTSIDE_PERIOD = (4.0, 120.0)
+SHORT_PERIOD = 12.0
+PERIOD_BANDS = (f"{OUTSIDE_PERIOD[0]:g}-{SHORT_PERIOD:g}",
+                f"{SHORT_PERIOD:g}-{OUTSIDE_PERIOD[1]:g}")
 
 
 @dataclass
@@ -60,8 +64,9 @@ class Case:
 
 
 def outside_period(rng):
-    """The benchmark's outside load period, samples: log-uniform in 4-120."""
-    return math.exp(rng.uniform(math.log(4.0), math.log(120.0)))
+    """The benchmark's outside load period, samples: log-uniform over OUTSIDE_PERIOD."""
+    low, high = OUTSIDE_PERIOD
+    return math.exp(rng.uniform(math.log(low), math.log(high)))
 
 
 def draw_case(seed, index, samples, kind=None, external_period=outside_period):
@@ -114,8 +119,8 @@ def study(count=240, seed=BENCH_SEED, samples=751):
         shape = record.artefacts.external_shape if kind == "external" else ""
         period = ""
         if kind == "external":
-            samples_a_period = record.artefacts.external[1] / record.ts
-            period = next(name for name, low in EXTERNAL_PERIODS if samples_a_period >= low)
+            short = record.artefacts.external[1] / record.ts < SHORT_PERIOD
+            period = PERIOD_BANDS[0] if short else PERIOD_BANDS[1]
         cases.append(Case(index, kind, artefact, spec.process, record.sticky, oscillates,
                           spec.J / spec.sigma_load, spec.S, spec.J, record.ts, found, seconds,
                           shape, period))
@@ -182,6 +187,11 @@ def breakdown(cases, key, values):
         rows.append(f"| {value} | {len(part)} | {sum(c.sticky for c in part)} | {called} | "
                     f"{unknown} | {_fmt(scores(part, combined)[0])} |")
     return "\n".join(rows)
+
+
+def period_table(cases):
+    return breakdown([c for c in cases if c.kind == "external"], "external_period",
+                     PERIOD_BANDS)
 
 
 def band_table(cases):
@@ -309,8 +319,7 @@ def section(out_dir, count=240):
         "Outside loads by their wave (an upstream sticky valve's square wave is the look-alike):",
         breakdown([c for c in cases if c.kind == "external"], "shape", EXTERNAL_SHAPES),
         "Outside loads by their period in samples (under 12, a cycle's shape is barely read):",
-        breakdown([c for c in cases if c.kind == "external"], "external_period",
-                  [name for name, _ in reversed(EXTERNAL_PERIODS)]),
+        period_table(cases),
         "Sticky records by J / sigma_load (how far the slip jump stands out of the load):",
         band_table(cases),
         "![combined score by kind](detect_scores.png)", *examples,
@@ -324,8 +333,7 @@ def main():
     cases = study(count, seed)
     print(method_table(scored(cases)))
     print(breakdown(cases, "kind", [k for k, _ in KINDS]))
-    print(breakdown([c for c in cases if c.kind == "external"], "external_period",
-                    [name for name, _ in reversed(EXTERNAL_PERIODS)]))
+    print(period_table(cases))
     print(targets(cases))
 
 

@@ -25,6 +25,7 @@ from scipy.optimize import minimize
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from detect_benchmark import draw_case  # noqa: E402
+from stictionvalve.dataset.plant import EXTERNAL_PERIOD_SAMPLES  # noqa: E402
 from stictionvalve.detection import (MIN_PERIOD_SAMPLES, combine, detect, features,  # noqa: E402
                                      oscillation)
 
@@ -38,6 +39,8 @@ HAMMERSTEIN = tuple(name for name, _, _ in combine.HAMMERSTEIN_FITS)
 MODEL_FEATURES = tuple(n for n in features.NAMES
                        if n not in ("regularity", "correlation") + HAMMERSTEIN)
 L2 = 1.0
+OUT = (Path(__file__).resolve().parents[2] / "stictionvalve-py" / "python" / "stictionvalve"
+       / "detection" / "combined_model.py")
 
 
 def training_period(rng):
@@ -49,9 +52,7 @@ def training_period(rng):
     third of their outside loads under 12 samples a period) and one sticky cycle fewer found
     of 101 readable: the shape of a cycle of 4-12 samples is barely read, and learning it there
     moved the weights for every cycle."""
-    return rng.uniform(12, 120)
-OUT = (Path(__file__).resolve().parents[2] / "stictionvalve-py" / "python" / "stictionvalve"
-       / "detection" / "combined_model.py")
+    return rng.uniform(*EXTERNAL_PERIOD_SAMPLES)
 
 
 def examples(count, seed=TRAINING_SEED, samples=751):

@@ -73,6 +73,8 @@ class PlantRecord:
 
 
 EXTERNAL_SHAPES = ("sine", "triangle", "square")
+# The outside load's period, samples of the record, when none is given: uniform between these.
+EXTERNAL_PERIOD_SAMPLES = (12.0, 120.0)
 
 
 def external_load(amplitude, period, phase, shape, samples, ts=1.0):
@@ -121,7 +123,7 @@ def plant_record(seed, index, samples=751, artefacts=Artefacts(), stiction=None,
     if artefacts.external is not None:
         amplitude, period = artefacts.external
         if period is None:
-            period = float(rng.uniform(12, 120)) * every * TS
+            period = float(rng.uniform(*EXTERNAL_PERIOD_SAMPLES)) * every * TS
         phase = float(rng.uniform(0, 2 * math.pi))
         load = load + external_load(amplitude, period, phase, artefacts.external_shape, fine,
                                     TS)

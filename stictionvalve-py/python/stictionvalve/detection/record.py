@@ -209,7 +209,7 @@ def interpolate_held(values):
 
 def _compression(values, name, quality):
     share = repeated_share(values)
-    if share <= COMPRESSED_SHARE:
+    if share <= COMPRESSED_SHARE:  # too few repeats to be compression
         return values
     quality.append(Finding("compression", f"{share:.0%} of {name}'s samples repeat the one "
                            "before (historian compression): interpolated between the stored "
@@ -219,8 +219,13 @@ def _compression(values, name, quality):
 
 def quantum_of(values):
     """The step of a quantised signal (few distinct values, all on one grid), or None."""
-    levels = np.unique(values)
-    if not 1 < len(levels) < QUANTISED_LEVELS * len(values):
+    return _grid_step(np.unique(values), len(values))
+
+
+def _grid_step(levels, samples):
+    """The step of the grid the sorted distinct `levels` of `samples` values lie on, or
+    None."""
+    if not 1 < len(levels) < QUANTISED_LEVELS * samples:
         return None
     steps = np.diff(levels)
     quantum = float(np.min(steps))
@@ -235,14 +240,15 @@ def _quantisation(values, name, quality):
     quantisation's: interpolating between the level changes, as for compression, would move
     each change to the start of a ramp and shift the cycle by up to a step's dwell (on the
     development records, sticky quantised loops whose cycle the test then missed)."""
-    quantum = quantum_of(values)
+    levels = np.unique(values)
+    quantum = _grid_step(levels, len(values))
     if quantum is None:
         return False
-    levels = len(np.unique(values))
+    # Said only where compression's mending would have taken the repeats (`_compression`).
     kept = (", kept as recorded (its repeats are the steps', not compression)"
             if repeated_share(values) > COMPRESSED_SHARE else "")
-    quality.append(Finding("quantisation", f"{name} takes {levels} distinct values (steps of "
-                           f"{quantum:.3g}): quantised{kept}", quantum))
+    quality.append(Finding("quantisation", f"{name} takes {len(levels)} distinct values (steps "
+                           f"of {quantum:.3g}): quantised{kept}", quantum))
     return True
 
 

@@ -192,6 +192,55 @@ def test_a_historian_export_is_read_as_its_locale_wrote_it(tmp_path, separator, 
             "number") in refused.stderr
 
 
+@pytest.mark.parametrize("separator,decimal", [(",", "."), (";", ",")])
+def test_numbers_with_their_thousands_grouped_are_read_as_written(tmp_path, separator, decimal):
+    """A spreadsheet's CSV keeps the screen's format: "8,625.61" (quoted where commas separate)
+    or "8.625,61" in a decimal-comma file, in the time column too; refused by row before."""
+    from stictionvalve import detect
+
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=1700)  # 1200 samples after the start-up
+    flow = np.array([float(f"{100 * v:.2f}") for v in pv])  # about 7,500 kg/h
+
+    def written(value, places):
+        text = f"{value:,.{places}f}"
+        if decimal == ",":
+            text = text.replace(",", "_").replace(".", ",").replace("_", ".")
+        return f'"{text}"' if separator == "," and ("," in text) else text
+
+    op = np.array([float(f"{v:.2f}") for v in op])
+    lines = [separator.join(("Time", "OP", "Flow"))]
+    lines += [separator.join((written(k, 0), written(a, 2), written(b, 2)))
+              for k, (a, b) in enumerate(zip(op, flow))]
+    lines[501] = separator.join((written(500, 0), written(op[500], 2), "Bad Input"))
+    flow[500] = np.nan
+    path = tmp_path / "flow.csv"
+    path.write_text("\n".join(lines) + "\n")
+    group = "," if decimal == "." else "."
+    assert all(written(v, places).strip('"')[1] == group
+               for v, places in ((len(op) - 1, 0), (flow[0], 2), (flow[-1], 2)))
+    result = run("detect", path, "--op", "OP", "--pv", "Flow", "--time", "Time", "--json")
+    assert result.returncode == 0, result.stderr
+    found = json.loads(result.stdout)
+    expected = detect(op, flow, 1.0)
+    assert found["ts"] == 1.0 and found["score"] == pytest.approx(expected.score, abs=1e-12)
+    notes = [q["note"] for q in found["quality"]]
+    assert any("'Bad Input' x1 (first at row 502" in n for n in notes), notes
+
+
+def test_a_number_in_text_is_read_in_the_files_decimal_mark():
+    from stictionvalve.table import number_in_text
+
+    assert number_in_text(" 8,625.61", ".") == 8625.61
+    assert number_in_text("-1,234,567", ".") == -1234567.0
+    assert number_in_text("8.625,61", ",") == 8625.61
+    assert number_in_text("8,625", ".") == 8625.0
+    # Where the decimal mark is a comma, 8,625 is eight and a bit, not eight thousand.
+    assert number_in_text("8,625", ",") == 8.625
+    for text in ("0,500", "12,34.5", "1,2345", "8.625,61", "1_000", "I/O Timeout"):
+        assert np.isnan(number_in_text(text, ".")), text
+    assert np.isnan(number_in_text("8,625.61", ","))
+
+
 @pytest.mark.parametrize("encoding,separator,decimal,names,units", [
     # A German Windows desk: Windows-1252 (the PV's name and its unit are no UTF-8), a units
     # line and a description line under the header.

@@ -3,13 +3,15 @@ whose one line names the file, and where it can, the column and the row.
 
 Historian exports are read as they come: an Excel workbook's first sheet (.xlsx, the [excel]
 extra), a CSV separated by commas, semicolons or tabs, with decimal commas where the separator
-is not a comma (a European locale's export), day-first dates (18.12.2026 06:00:00), text in
+is not a comma (a European locale's export), numbers with their thousands grouped ("8,625.61",
+or 8.625,61 with decimal commas), day-first dates (18.12.2026 06:00:00), text in
 UTF-8, UTF-16 (Excel's "Unicode text") or a Windows code page, units or description lines under
 the header (skipped and said), and, for `detect`, a historian's status text in a column of
 numbers ("I/O Timeout", "Bad Input", "Shutdown") read as a gap and said."""
 
 import codecs
 from collections import Counter
+import math
 from pathlib import Path
 import re
 
@@ -20,6 +22,11 @@ EXCEL = (".xlsx", ".xlsm")
 # A cell that is a number written with a decimal comma, or with a decimal point.
 DECIMAL_COMMA = re.compile(r"^[-+]?\d*,\d+(?:[eE][-+]?\d+)?$")
 DECIMAL_POINT = re.compile(r"^[-+]?\d*\.\d+(?:[eE][-+]?\d+)?$")
+# A number with its thousands grouped, as a spreadsheet formats one for the screen and its CSV
+# export keeps: "8,625.61" in a file whose decimal mark is a point, "8.625,61" (or "8.625") in
+# one whose mark is a comma. The other mark is the group's, and groups are of three digits.
+GROUPED = {".": re.compile(r"^[-+]?[1-9]\d{0,2}(?:,\d{3})+(?:\.\d*)?$"),
+           ",": re.compile(r"^[-+]?[1-9]\d{0,2}(?:\.\d{3})+(?:,\d*)?$")}
 # A day-first date as historians of a European locale write it: 18.12.2026 or 18.12.26.
 DOTTED_DATE = re.compile(r"^\s*\d{1,2}\.\d{1,2}\.\d{2,4}")
 # A column is read as numbers with a few status texts when at least this share of its filled
@@ -94,14 +101,9 @@ def _holds_data(value, decimal):
 
     import pandas as pd
 
-    if not isinstance(value, str):
+    if not isinstance(value, str) or math.isfinite(number_in_text(value, decimal)):
         return True
     text = value.strip()
-    try:
-        float(text.replace(",", ".") if decimal == "," else text)
-        return True
-    except ValueError:
-        pass
     if not any(character.isdigit() for character in text):
         return False
     with warnings.catch_warnings():
@@ -111,6 +113,21 @@ def _holds_data(value, decimal):
             return True
         except (ValueError, TypeError, OverflowError):
             return False
+
+
+def number_in_text(text, decimal):
+    """The number a CSV's text cell writes in the file's decimal mark, its thousands grouped
+    or not ("8,625.61" or "8625.61" where the mark is a point), or nan for a text that is no
+    number ("I/O Timeout", "8,625" where the mark is a comma: that is 8.625)."""
+    text = text.strip()
+    if "_" in text:  # float() reads "1_000"; no export writes it
+        return math.nan
+    if GROUPED[decimal].match(text):
+        text = text.replace("," if decimal == "." else ".", "")
+    try:
+        return float(text.replace(",", ".") if decimal == "," else text)
+    except ValueError:
+        return math.nan
 
 
 def _filled(row):
@@ -258,6 +275,21 @@ def _alternatives(name, table):
     return f"{meant} (columns: {listed}{more})"
 
 
+def _numbers_written_as_text(table, column):
+    """A CSV's column with its text cells that write numbers read as numbers: pandas leaves
+    a column as text when a cell in it is a status text, a number with its thousands grouped,
+    or (in a file with decimal commas) both, and then every decimal comma with it."""
+    decimal = table.attrs.get("decimal")
+    if decimal is None or column.dtype != object:
+        return column
+
+    def read(value):
+        number = number_in_text(value, decimal) if isinstance(value, str) else math.nan
+        return number if math.isfinite(number) else value
+
+    return column.map(read)
+
+
 def numeric_column(table, path, name, role):
     """Column `name` as float64; refuses text, booleans and time stamps by column and row."""
     values, _ = numbers_and_statuses(table, path, name, role, statuses_as_gaps=False)
@@ -280,11 +312,7 @@ def numbers_and_statuses(table, path, name, role, statuses_as_gaps):
         raise ValueError(f"{path}: column {name!r} ({role}) holds time stamps: give it as the "
                          "time column (--time)")
     first_line = table.attrs.get("first_line", 2)
-    numbers = column
-    if table.attrs.get("decimal") == "," and column.dtype == object:
-        # pandas leaves a column with a status text in it as text, decimal commas and all.
-        numbers = column.map(lambda v: v.replace(",", ".") if isinstance(v, str) else v)
-    values = pd.to_numeric(numbers, errors="coerce")
+    values = pd.to_numeric(_numbers_written_as_text(table, column), errors="coerce")
     rows = np.flatnonzero((values.isna() & column.notna()).to_numpy())
     if rows.size == 0:
         return values.to_numpy(dtype=np.float64), []
@@ -345,6 +373,9 @@ def time_column(table, path, name):
         return column.dt.tz_convert(None).to_numpy(dtype="datetime64[ns]"), None
     if pd.api.types.is_datetime64_any_dtype(column):
         return column.to_numpy(dtype="datetime64[ns]"), None
+    numbers = pd.to_numeric(_numbers_written_as_text(table, column), errors="coerce")
+    if column.dtype == object and numbers.notna().sum() == column.notna().sum():
+        column = numbers  # seconds written with their thousands grouped: "1,234"
     if pd.api.types.is_numeric_dtype(column) and not pd.api.types.is_bool_dtype(column):
         seconds, read = numeric_times(column.to_numpy(dtype=np.float64))
         return seconds, (f"the time column {name!r} holds {read}" if read else None)

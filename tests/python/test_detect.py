@@ -249,6 +249,17 @@ def test_op_outside_percent_is_reported_not_clipped_and_op_range_scales_it():
     assert scaled.signals["op"].max() <= 100
 
 
+def test_op_as_a_fraction_of_travel_is_said_and_op_range_reads_it_in_percent():
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    found = detect(op / 100, pv, ts=1.0)
+    assert "op_fraction" in [q.kind for q in found.quality]
+    assert found.stiction is True and found.S < 0.1  # S in OP's units, which the note says
+    scaled = detect(op / 100, pv, ts=1.0, op_range=(0, 1))
+    assert "op_fraction" not in [q.kind for q in scaled.quality]
+    assert scaled.S > 1  # 3 % with 1.5 % of slip, in percent of travel again
+    assert "op_fraction" not in [q.kind for q in detect(op, pv, ts=1.0).quality]
+
+
 def test_time_stamps_repeated_irregular_and_backwards():
     op, pv = plain_loop(fs=3.0, fd=1.5, samples=1500)
     time = np.arange(len(op)) * 10.0

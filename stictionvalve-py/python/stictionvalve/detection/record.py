@@ -3,7 +3,7 @@
 Historian exports are not simulations: their time stamps repeat or skip, their samples are
 compressed (the last stored value repeats until the signal leaves a dead band), their PV is
 quantised, a transmitter can be dead or glitch (a sample or two far outside the range), OP can
-be in another range than 0-100 %. Each of these is found, written into `quality` as a Finding,
+be in another range than 0-100 % (or a fraction of travel, 0-1). Each of these is found, written into `quality` as a Finding,
 and either mended (compression: linear interpolation between the stored points, as Thornhill,
 Choudhury and Shah, Control Eng. Practice 2004, recommend for compressed data, unless the
 repeats are a quantised PV's, which is kept as recorded; irregular
@@ -335,6 +335,12 @@ def prepare(op, pv, ts=None, *, time=None, sp=None, op_range=None, gaps="interpo
         quality.append(Finding("op_outside_range", f"OP runs {low:.4g} to {high:.4g}, not in "
                                "0-100 %: give its range (op_range / --op-range) for S and J in "
                                "% of travel; nothing was clipped", high))
+    elif op_range is None and 0.0 <= low and high <= 1.0 and high > low:
+        # A controller that cycles within one percent of travel near the closed seat is rare;
+        # an OP stored as a fraction of travel is not, and its S would read 100 times small.
+        quality.append(Finding("op_fraction", f"OP stays within 0-1 ({low:.4g} to {high:.4g}): "
+                               "if it is a fraction of travel, give op_range = (0, 1) "
+                               "(--op-range 0 1); S and J are in OP's units read as %", high))
     if sp is not None:
         moving = float(np.mean(sp[1:] != sp[:-1]))
         if moving > MOVING_SP_SHARE:

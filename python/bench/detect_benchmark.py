@@ -113,7 +113,8 @@ def study(count=240, seed=BENCH_SEED, samples=751):
         kind, artefact, record = draw_case(seed, index, samples)
         oscillates = oscillation.find(record.pv_true).oscillates
         started = time.perf_counter()
-        found = detect(record.op, record.pv, time=record.time)
+        # The set point as a user gives it: it is said where it moves, and PV is read.
+        found = detect(record.op, record.pv, time=record.time, sp=record.sp)
         seconds = time.perf_counter() - started
         spec = record.spec
         shape = record.artefacts.external_shape if kind == "external" else ""

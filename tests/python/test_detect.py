@@ -291,12 +291,17 @@ def test_gaps_are_interpolated_or_refused_by_name():
         detect(op, pv, ts=1.0, gaps="refuse")
 
 
-def test_a_moving_set_point_is_reported_and_the_error_analysed():
+def test_a_moving_set_point_is_reported_and_pv_analysed_as_without_it():
     op, pv = plain_loop(fs=3.0, fd=1.5)
     sp = 75 + np.cumsum(np.random.default_rng(1).normal(0, 1e-3, len(pv)))
     found = detect(op, pv, ts=1.0, sp=sp)
     assert "moving_sp" in [q.kind for q in found.quality]
     assert found.stiction is True
+    # The verdict was trained on PV: the set point changes what is said, not what is read.
+    alone = detect(op, pv, ts=1.0)
+    assert found.figures == pytest.approx(alone.figures, rel=1e-12, nan_ok=True)
+    assert (found.score, found.S, found.J) == pytest.approx((alone.score, alone.S, alone.J),
+                                                            rel=1e-12)
 
 
 @pytest.mark.parametrize("kwargs,message", [

@@ -145,7 +145,15 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
     if record.cannot_tell:
         return Detection(None, math.nan, record.cannot_tell, quality=record.quality,
                          ts=record.ts)
-    y = record.pv if record.sp is None else record.pv - record.sp
+    # PV is read, given a set point or not: the combined model was trained on PV. On the
+    # control error of records whose set point moved (development seed 4040, 500 records
+    # each) it found fewer sticky cycles and let more stiction-free ones through: with
+    # set-point steps 7 of 10 and 24 of 287 against 9 and 6 on PV; with a cascade's set point
+    # 12 of 19 and 6 against 13 and 1 (seed 5050: 17 of 22 and 1 of 319 against 19 and 5).
+    # S and J fitted to the error on PV's verdicts: S 0.07 and 0.09 against 0.12 and 0.11 on
+    # the cascades, but J 0.36 and 0.12 against 0.28 and 0.10, and with set-point steps S
+    # 0.27 against 0.09.
+    y = record.pv
     cycle = oscillation.find(y)
     window = slice(cycle.start, cycle.stop)
     op_w, y_w = record.op[window], oscillation.detrended(y[window])

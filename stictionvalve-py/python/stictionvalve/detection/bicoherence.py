@@ -4,7 +4,7 @@ Automatica 40 (2004) 1719-1728; M. A. A. S. Choudhury, S. L. Shah, N. F. Thornhi
 D. S. Shook, "Automatic detection and quantification of stiction in control valves", Control
 Engineering Practice 14 (2006) 1395-1412).
 
-The squared bicoherence of the control error is estimated by the direct method (segments of
+The squared bicoherence of PV (detrended) is estimated by the direct method (segments of
 NFFT samples, half overlapping, Hann window). A linear loop driven by Gaussian noise has
 bicoherence near zero everywhere; a limit cycle from a sticky valve couples the cycle's
 harmonics in phase. NGI compares bic^2 with its 95 % level for a Gaussian signal

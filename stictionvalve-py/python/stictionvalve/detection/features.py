@@ -1,6 +1,6 @@
 """The figures of a cycle that the methods and the combined verdict read, in one place.
 
-All are computed on the analysed window (OP and the control error, detrended), with the cycle's
+All are computed on the analysed window (OP and PV, detrended), with the cycle's
 period in samples:
 - regularity, correlation: the oscillation test's (`oscillation`);
 - ccf_phase: |phase| of Horch's cross-correlation lobe (`horch.ccf_phase`);

@@ -48,7 +48,7 @@ def draw(found, path):
                 phase.plot(mx + sx * (centre[0] + points[0]), my + sy * (centre[1] + points[1]),
                            color="tab:red", lw=1.5, label="fitted ellipse")
         phase.set_xlabel("OP (%)")
-        phase.set_ylabel("PV (deviation)" if "sp" in signals else "PV (detrended)")
+        phase.set_ylabel("PV (detrended)")
         phase.legend(loc="best", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=100)

@@ -50,7 +50,7 @@ def _read(y, start, stop):
 
 
 def find(y):
-    """The Oscillation of the signal y (PV or the control error), periods in samples."""
+    """The Oscillation of the signal y (PV), periods in samples."""
     n = len(y)
     whole = _read(y, 0, n)
     if n <= WINDOW:

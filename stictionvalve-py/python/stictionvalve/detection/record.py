@@ -3,13 +3,13 @@
 Historian exports are not simulations: their time stamps repeat or skip, their samples are
 compressed (the last stored value repeats until the signal leaves a dead band), their PV is
 quantised, a transmitter can be dead or glitch (a sample or two far outside the range), OP can
-be in another range than 0-100 % (or a fraction of travel, 0-1). Each of these is found, written into `quality` as a Finding,
-and either mended (compression: linear interpolation between the stored points, as Thornhill,
-Choudhury and Shah, Control Eng. Practice 2004, recommend for compressed data, unless the
-repeats are a quantised PV's, which is kept as recorded; irregular
-stamps: resampled; short gaps and spikes: interpolated) or reported as the reason the record
-cannot tell. `UnusableRecord` (a ValueError) is raised only for input that is not a record at
-all (wrong shapes, no sample period).
+be in another range than 0-100 % (or a fraction of travel, 0-1). Each of these is found,
+written into `quality` as a Finding, and either mended (compression: linear interpolation
+between the stored points, as Thornhill, Choudhury and Shah, Control Eng. Practice 2004,
+recommend for compressed data, unless the repeats are a quantised PV's, which is kept as
+recorded; irregular stamps: resampled; short gaps and spikes: interpolated) or reported as the
+reason the record cannot tell. `UnusableRecord` (a ValueError) is raised only for input that
+is not a record at all (wrong shapes, no sample period).
 """
 
 from dataclasses import dataclass, field
@@ -345,7 +345,7 @@ def prepare(op, pv, ts=None, *, time=None, sp=None, op_range=None, gaps="interpo
         moving = float(np.mean(sp[1:] != sp[:-1]))
         if moving > MOVING_SP_SHARE:
             quality.append(Finding("moving_sp", f"the set point moves on {moving:.0%} of the "
-                                   "samples (a cascade secondary?): the control error is "
-                                   "analysed", moving))
+                                   "samples (a cascade secondary?): PV is analysed, not the "
+                                   "control error (the verdict was trained on PV)", moving))
     record.op, record.pv, record.sp = op, pv, sp
     return record

@@ -327,6 +327,55 @@ def test_wrong_shapes_and_short_records_are_refused():
         detect(op, pv * 1e300, ts=1.0)
 
 
+def _pathological_record(seed):
+    """(op, pv, ts, time, sp) of a record no plant should write and a historian might: square
+    OP, PV a random walk at scales from 1e-9 to 1e6 off 1e5, with one of half of PV frozen, both
+    rounded coarsely, a quarter of PV missing, OP far outside 0-100, PV alternating every
+    sample, OP one step, or PV infinite in places; stamps repeated and skipped, a noisy SP."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.choice([100, 137, 751, 3000]))
+    k = np.arange(n)
+    op = (50 + 10 * np.sign(np.sin(2 * np.pi * k / rng.uniform(3, 200)))
+          + rng.normal(0, rng.choice([0, 1e-6, 1]), n))
+    pv = np.cumsum(rng.normal(0, 1, n)) * rng.choice([1e-9, 1, 1e6]) + rng.choice([0, 1e5])
+    fault = seed % 8
+    if fault == 1:
+        pv[: n // 2] = pv[0]
+    elif fault == 2:
+        op, pv = np.round(op / 5) * 5, np.round(pv)
+    elif fault == 3:
+        pv[rng.integers(0, n, n // 4)] = np.nan
+    elif fault == 4:
+        op = op * 40 - 2000
+    elif fault == 5:
+        pv = np.where(k % 2 == 0, 1.0, -1.0)
+    elif fault == 6:
+        op = np.where(k < n // 2, 50.0, 51.0)
+    elif fault == 7:
+        pv[rng.integers(0, n, 3)] = np.inf
+    ts = float(rng.choice([1.0, 10.0, 60.0]))
+    time = np.cumsum(rng.choice([0.0, ts, ts, ts, 2 * ts], n)) if seed % 3 == 0 else None
+    sp = 50 + rng.normal(0, 1, n) if seed % 5 == 0 else None
+    return op, pv, None if time is not None else ts, time, sp
+
+
+def test_records_no_plant_should_write_get_an_answer_or_one_line_never_a_crash():
+    import warnings
+
+    for seed in range(64):
+        op, pv, ts, time, sp = _pathological_record(seed)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # numpy's overflow or empty-slice warnings too
+            try:
+                found = detect(op, pv, ts, time=time, sp=sp)
+            except UnusableRecord as refused:
+                assert "\n" not in str(refused), (seed, str(refused))
+                continue
+        assert found.stiction in (True, False, None), seed
+        assert math.isnan(found.score) or 0 <= found.score <= 1, seed
+        json.dumps(found.as_dict())
+
+
 def test_the_result_is_json():
     op, pv = plain_loop(fs=3.0, fd=1.5)
     text = json.dumps(detect(op, pv, ts=1.0).as_dict())

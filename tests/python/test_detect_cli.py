@@ -4,6 +4,7 @@ line without changing the verdict; exit 2 and one line, never a traceback, for a
 unusable files; and `--help` of every command works."""
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -237,8 +238,9 @@ def test_a_number_in_text_is_read_in_the_files_decimal_mark():
     # Where the decimal mark is a comma, 8,625 is eight and a bit, not eight thousand.
     assert number_in_text("8,625", ",") == 8.625
     for text in ("0,500", "12,34.5", "1,2345", "8.625,61", "1_000", "I/O Timeout"):
-        assert np.isnan(number_in_text(text, ".")), text
-    assert np.isnan(number_in_text("8,625.61", ","))
+        assert number_in_text(text, ".") is None, text
+    assert number_in_text("8,625.61", ",") is None
+    assert number_in_text("nan", ".") is None and number_in_text("-inf", ".") == -math.inf
 
 
 @pytest.mark.parametrize("encoding,separator,decimal,names,units", [

@@ -101,7 +101,7 @@ def _holds_data(value, decimal):
 
     import pandas as pd
 
-    if not isinstance(value, str) or math.isfinite(number_in_text(value, decimal)):
+    if not isinstance(value, str) or number_in_text(value, decimal) is not None:
         return True
     text = value.strip()
     if not any(character.isdigit() for character in text):
@@ -117,17 +117,19 @@ def _holds_data(value, decimal):
 
 def number_in_text(text, decimal):
     """The number a CSV's text cell writes in the file's decimal mark, its thousands grouped
-    or not ("8,625.61" or "8625.61" where the mark is a point), or nan for a text that is no
-    number ("I/O Timeout", "8,625" where the mark is a comma: that is 8.625)."""
+    or not ("8,625.61" or "8625.61" where the mark is a point), or None for a text that is no
+    number ("I/O Timeout", "nan"; "8,625.61" where the mark is a comma). Infinity is a
+    number, which the gaps' note counts apart."""
     text = text.strip()
     if "_" in text:  # float() reads "1_000"; no export writes it
-        return math.nan
+        return None
     if GROUPED[decimal].match(text):
         text = text.replace("," if decimal == "." else ".", "")
     try:
-        return float(text.replace(",", ".") if decimal == "," else text)
+        number = float(text.replace(",", ".") if decimal == "," else text)
     except ValueError:
-        return math.nan
+        return None
+    return None if math.isnan(number) else number
 
 
 def _filled(row):
@@ -284,8 +286,8 @@ def _numbers_written_as_text(table, column):
         return column
 
     def read(value):
-        number = number_in_text(value, decimal) if isinstance(value, str) else math.nan
-        return number if math.isfinite(number) else value
+        number = number_in_text(value, decimal) if isinstance(value, str) else None
+        return value if number is None else number
 
     return column.map(read)
 
@@ -373,9 +375,10 @@ def time_column(table, path, name):
         return column.dt.tz_convert(None).to_numpy(dtype="datetime64[ns]"), None
     if pd.api.types.is_datetime64_any_dtype(column):
         return column.to_numpy(dtype="datetime64[ns]"), None
-    numbers = pd.to_numeric(_numbers_written_as_text(table, column), errors="coerce")
-    if column.dtype == object and numbers.notna().sum() == column.notna().sum():
-        column = numbers  # seconds written with their thousands grouped: "1,234"
+    if column.dtype == object:
+        numbers = pd.to_numeric(_numbers_written_as_text(table, column), errors="coerce")
+        if numbers.notna().sum() == column.notna().sum():
+            column = numbers  # seconds written with their thousands grouped: "1,234"
     if pd.api.types.is_numeric_dtype(column) and not pd.api.types.is_bool_dtype(column):
         seconds, read = numeric_times(column.to_numpy(dtype=np.float64))
         return seconds, (f"the time column {name!r} holds {read}" if read else None)

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from stictionvalve import detect
 from stictionvalve.detection import UnusableRecord
-from stictionvalve.detection.record import interpolate_held, quantum_of, repeated_share, spikes
+from stictionvalve.detection.record import (interpolate_held, quantum_of, repeated_share,
+                                            spikes, stored_band)
 
 from isa.reference import RevisedValve
 
@@ -184,6 +185,43 @@ def test_interpolating_a_held_signal_restores_its_ramps():
     assert interpolate_held(held).tolist() == [0.0, 1.0, 2.0, 3.0, 4.5, 6.0]
     assert repeated_share(held) == pytest.approx(3 / 5)
     assert repeated_share(np.arange(6.0)) == 0
+
+
+def boxcar(values, band):
+    """A historian's boxcar store: a value is written when the signal leaves the band around
+    the last one written, and every sample reads the last written."""
+    held, stored = [], values[0]
+    for value in values:
+        if abs(value - stored) > band:
+            stored = value
+        held.append(stored)
+    return np.array(held)
+
+
+def test_a_held_signals_turn_is_put_half_a_band_beyond_halfway_through_the_hold():
+    triangle = np.array([0.0, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0])
+    held = boxcar(triangle, 1.5)
+    assert held.tolist() == [0, 0, 2, 2, 4, 4, 4, 4, 2, 2, 0]
+    assert stored_band(held) == 2.0  # no two stored values closer than the band
+    # Stored at 0, 2, 4, 8 and 10; 4 is a peak held from sample 4 to 7: the turn goes to
+    # 4 + 1.5 / 2 at sample (4 + 8) / 2 = 6, and the ramps run to it.
+    assert interpolate_held(held, 1.5).tolist() == pytest.approx(
+        [0, 1, 2, 3, 4, 4.375, 4.75, 3.375, 2, 1, 0])
+    # Without a band the stored points are joined as they are (the apex cut to 4 at sample 4).
+    assert interpolate_held(held).tolist() == pytest.approx([0, 1, 2, 3, 4, 3.5, 3, 2.5, 2, 1, 0])
+
+
+@pytest.mark.parametrize("band", [0.2, 0.4, 0.8])
+def test_a_sticky_loop_with_its_op_compressed_is_sticky_and_its_s_holds(band):
+    # Joined at the stored values, OP's turns were blunted by up to a band: He's shape index
+    # fell from 0.67 to 0.53 at a band of 0.2 % of travel, and the loop was called stiction-free
+    # at all three bands.
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    clean = detect(op, pv, ts=1.0)
+    found = detect(boxcar(op, band), pv, ts=1.0)
+    assert "compression" in [q.kind for q in found.quality]
+    assert found.stiction is True, (found.reason, found.figures)
+    assert found.S == pytest.approx(clean.S, rel=0.15)
 
 
 def test_a_spike_leaves_the_range_and_comes_back_a_slip_jump_stays():

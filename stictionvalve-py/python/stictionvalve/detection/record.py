@@ -6,10 +6,11 @@ quantised, a transmitter can be dead or glitch (a sample or two far outside the 
 be in another range than 0-100 % (or a fraction of travel, 0-1). Each of these is found,
 written into `quality` as a Finding, and either mended (compression: linear interpolation
 between the stored points, as Thornhill, Choudhury and Shah, Control Eng. Practice 2004,
-recommend for compressed data, unless the repeats are a quantised PV's, which is kept as
-recorded; irregular stamps: resampled; short gaps and spikes: interpolated) or reported as the
-reason the record cannot tell. `UnusableRecord` (a ValueError) is raised only for input that
-is not a record at all (wrong shapes, no sample period).
+recommend for compressed data, with each turn put within the store's band, unless the repeats
+are a quantised PV's, which is kept as recorded; irregular stamps: resampled; short gaps and
+spikes: interpolated) or reported as the reason the record cannot tell. `UnusableRecord` (a
+ValueError) is raised only for input that is not a record at all (wrong shapes, no sample
+period).
 """
 
 from dataclasses import dataclass, field
@@ -198,23 +199,47 @@ def repeated_share(values):
     return float(np.mean(values[1:] == values[:-1])) if len(values) > 1 else 0.0
 
 
-def interpolate_held(values):
+def interpolate_held(values, band=0.0):
     """Linear interpolation between the samples where a held (compressed) signal changes: the
-    historian stored those, the repeats are its filling."""
-    changes = np.r_[0, np.flatnonzero(values[1:] != values[:-1]) + 1]
-    if changes[-1] != len(values) - 1:
-        changes = np.r_[changes, len(values) - 1]
-    return np.interp(np.arange(len(values)), changes, values[changes])
+    historian stored those, the repeats are its filling. Where the stored values turn (up then
+    down, or down then up), the signal turned while held, within the store's `band` beyond
+    the held value (it left the band only on the way back): the turn is put half a band beyond,
+    halfway through the hold. Without it, the turn is cut to the held value at the hold's
+    start, a band short of the next stored one: a triangle's apex is blunted and skewed."""
+    stored = np.r_[0, np.flatnonzero(values[1:] != values[:-1]) + 1]
+    times, levels = stored.astype(float), values[stored].astype(float)
+    if band > 0 and len(stored) > 2:
+        rise = np.sign(np.diff(levels))
+        turns = np.flatnonzero(rise[:-1] * rise[1:] < 0) + 1  # levels[i] a peak or a trough
+        middles = (times[turns] + times[turns + 1]) / 2
+        beyond = levels[turns] + rise[turns - 1] * band / 2
+        order = np.argsort(np.r_[times, middles], kind="stable")
+        times, levels = np.r_[times, middles][order], np.r_[levels, beyond][order]
+    if times[-1] != len(values) - 1:  # held to the end: flat from the last stored value
+        times, levels = np.r_[times, len(values) - 1], np.r_[levels, values[-1]]
+    return np.interp(np.arange(len(values)), times, levels)
+
+
+def stored_band(values):
+    """The least move between two stored values of a held (compressed) signal: a boxcar store
+    writes a value only when the signal has left the band around the last one, so no two
+    stored values lie closer than the band (a scheme that stores closer points gives less,
+    never more)."""
+    moves = np.abs(np.diff(values))
+    moves = moves[moves > 0]
+    return float(moves.min()) if moves.size else 0.0
 
 
 def _compression(values, name, quality):
     share = repeated_share(values)
     if share <= COMPRESSED_SHARE:  # too few repeats to be compression
         return values
+    band = stored_band(values)
     quality.append(Finding("compression", f"{share:.0%} of {name}'s samples repeat the one "
-                           "before (historian compression): interpolated between the stored "
-                           "points", share))
-    return interpolate_held(values)
+                           "before (historian compression, no stored move under "
+                           f"{band:.3g}): interpolated between the stored points, each turn "
+                           "half that beyond its held value", share))
+    return interpolate_held(values, band)
 
 
 def quantum_of(values):

@@ -32,6 +32,10 @@ from stictionvalve.dataset.plant import EXTERNAL_SHAPES, Artefacts, gain_margin,
 from stictionvalve.detection import MIN_PERIOD_SAMPLES, combine, detect, oscillation
 
 BENCH_SEED = 2026
+# 600 records: 34 sticky ones with a readable cycle and 341 stiction-free. With 240 (17 and
+# 136) one record moved a detection share by 6 points and S's median error by 0.03 (stop 34),
+# more than most changes measured on it.
+BENCH_RECORDS = 600
 KINDS = (("sticky", 0.45), ("clean", 0.2), ("external", 0.2), ("tuning", 0.15))
 ARTEFACTS = ("none", "compression", "quantisation", "cascade", "slow", "sp_steps")
 METHODS = ("oscillation", "horch_ccf", "horch_derivative", "bicoherence", "curve_fitting",
@@ -107,7 +111,7 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period):
     return kind, artefact, record
 
 
-def study(count=240, seed=BENCH_SEED, samples=751):
+def study(count=BENCH_RECORDS, seed=BENCH_SEED, samples=751):
     cases = []
     for index in range(count):
         kind, artefact, record = draw_case(seed, index, samples)
@@ -274,7 +278,7 @@ def score_figure(cases, path):
     plt.close(fig)
 
 
-def section(out_dir, count=240):
+def section(out_dir, count=BENCH_RECORDS):
     """The report's Markdown section; figures into out_dir."""
     from stictionvalve.detection.figure import draw as draw_detection
 
@@ -329,7 +333,7 @@ def section(out_dir, count=240):
 
 
 def main():
-    count = int(sys.argv[1]) if len(sys.argv) > 1 else 240
+    count = int(sys.argv[1]) if len(sys.argv) > 1 else BENCH_RECORDS
     seed = int(sys.argv[2]) if len(sys.argv) > 2 else BENCH_SEED
     cases = study(count, seed)
     print(method_table(scored(cases)))

@@ -204,8 +204,8 @@ def interpolate_held(values, band=0.0):
     historian stored those, the repeats are its filling. Where the stored values turn (up then
     down, or down then up), the signal turned while held, within the store's `band` beyond
     the held value (it left the band only on the way back): the turn is put half a band beyond,
-    halfway through the hold. Without it, the turn is cut to the held value at the hold's
-    start, a band short of the next stored one: a triangle's apex is blunted and skewed."""
+    halfway through the hold. Joined as stored, the turn falls on the held value at the hold's
+    start: a triangle's apex is blunted and moved early."""
     stored = np.r_[0, np.flatnonzero(values[1:] != values[:-1]) + 1]
     times, levels = stored.astype(float), values[stored].astype(float)
     if band > 0 and len(stored) > 2:

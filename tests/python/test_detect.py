@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from stictionvalve import detect
 from stictionvalve.detection import UnusableRecord
+from stictionvalve.detection.features import noise_share
 from stictionvalve.detection.record import (interpolate_held, quantum_of, repeated_share,
                                             spikes, stored_band)
 
@@ -222,6 +223,27 @@ def test_a_sticky_loop_with_its_op_compressed_is_sticky_and_its_s_holds(band):
     assert "compression" in [q.kind for q in found.quality]
     assert found.stiction is True, (found.reason, found.figures)
     assert found.S == pytest.approx(clean.S, rel=0.15)
+
+
+def test_a_noise_free_sticky_cycle_is_read_as_the_triangle_it_is():
+    # A large slip (fs 5, fd 0.5): OP is a near-perfect triangle of 30 samples. Smoothed over 3
+    # samples, as noise would need, its apexes were rounded, the half sine fitted as well (He's
+    # index 0.52) and the loop was called stiction-free (score 0.20).
+    op, pv = plain_loop(fs=5.0, fd=0.5, samples=8000)
+    found = detect(op, pv, ts=1.0)
+    assert found.figures["si_op"] > 0.8, found.figures
+    assert found.stiction is True, found.reason
+
+
+def test_the_noise_share_is_the_white_noises_over_the_cycles():
+    k = np.arange(4000)
+    triangle = 2 * np.abs((k / 40.0) % 1.0 - 0.5) * 2 - 1  # amplitude 1, 40 samples a cycle
+    assert noise_share(triangle, 40.0) < 1e-3
+    noisy = triangle + np.random.default_rng(3).normal(0, 0.1, len(k))
+    # The cycle band-passed (0.5-2.5 times its frequency) keeps the fundamental, 8 / pi^2 of
+    # the amplitude: its standard deviation is 8 / pi^2 / sqrt(2) = 0.573; 0.1 / 0.573 = 0.175.
+    assert noise_share(noisy, 40.0) == pytest.approx(0.1 / (8 / math.pi**2 / math.sqrt(2)),
+                                                     rel=0.1)
 
 
 def test_a_spike_leaves_the_range_and_comes_back_a_slip_jump_stays():

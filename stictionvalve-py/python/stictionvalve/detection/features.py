@@ -32,10 +32,40 @@ NAMES = ("regularity", "correlation", "ccf_phase", "rho_1", "rho_2", "ngi", "nli
          "hammerstein_prediction")
 
 
-def shape_index(signal, period):
+# Noise, as a share of the cycle's amplitude, under which the shape is fitted less smoothed.
+# The smoothing takes noise off, but it also rounds a triangle's apex: on a noise-free sticky
+# loop's OP (a cycle of 30 samples, smoothed over 3) the half sine fitted as well as the
+# triangle (SI 0.54; 0.85 unsmoothed). Scaled down by the noise below this share, textbook
+# loops read 0.85-0.90 against 0.54-0.70 and are called sticky. The development seeds' cycles
+# read as before: OP's AUC, sticky against stiction-free, 0.935 against 0.937 self-regulating
+# and 0.850 against 0.861 integrating without the compressed and quantised records' full
+# smoothing (`shape_index`); with it, the same verdict on each of the 1800 records of seeds
+# 3033, 4040 and 5050, and on the held-out benchmark's 600.
+NOISE_FREE = 0.01
+
+
+def noise_share(signal, period):
+    """The white noise's standard deviation over the cycle's (signal band-passed around it):
+    the noise from the median absolute second difference (sqrt(6) sigma for white noise; a
+    triangle's is 0 but at its apexes, a sine's small against it for cycles of 10 samples or
+    more)."""
+    second = np.diff(signal, 2)
+    sigma = 1.4826 * float(np.median(np.abs(second - np.median(second)))) / math.sqrt(6)
+    cycle = float(np.std(oscillation.band_passed(signal, period)))
+    return sigma / cycle if cycle > 0 else math.inf
+
+
+def shape_index(signal, period, noise_hidden=False):
+    """He's SI of the signal: half cycles from its smoothed, band-passed form, the shape fitted
+    on it smoothed as far as its noise needs (NOISE_FREE), or fully where the record hides its
+    noise (compression's straight lines, a quantised PV's steps and the OP they make: their
+    second differences are mostly 0, and read so, two outside triangles of the development
+    seeds became false alarms)."""
     smooth = oscillation.smoothed(signal, period)
     reference = oscillation.band_passed(smooth, period, 0.3, 3.0)
-    return shape.stiction_index(smooth - np.mean(smooth), reference)
+    share = 1.0 if noise_hidden else min(1.0, noise_share(signal, period) / NOISE_FREE)
+    fitted = oscillation.smoothed(signal, period, share)
+    return shape.stiction_index(fitted - np.mean(fitted), reference)
 
 
 def _peak(spectrum, frequency, centre):
@@ -71,8 +101,9 @@ def spectral_phase(op, y, period):
     return abs(float(np.angle(cross[at])))
 
 
-def figures(op, y, period, regularity, correlation):
-    """The dict of NAMES for the window (op, y) whose cycle spans `period` samples."""
+def figures(op, y, period, regularity, correlation, noise_hidden=False):
+    """The dict of NAMES for the window (op, y) whose cycle spans `period` samples;
+    `noise_hidden` where the record was compressed or quantised (`shape_index`)."""
     op_s = oscillation.smoothed(op, period)
     y_s = oscillation.smoothed(y, period)
     phase, _ = horch.ccf_phase(op_s, y_s, period)
@@ -81,7 +112,8 @@ def figures(op, y, period, regularity, correlation):
     return {"regularity": min(regularity, 10.0), "correlation": correlation,
             "ccf_phase": abs(phase), "rho_1": horch.derivative_rho(derivative_input, 1),
             "rho_2": horch.derivative_rho(derivative_input, 2), "ngi": ngi, "nli": nli,
-            "si_op": shape_index(op, period), "si_pv": shape_index(y, period),
+            "si_op": shape_index(op, period, noise_hidden),
+            "si_pv": shape_index(y, period, noise_hidden),
             "harmonics_op": harmonic_ratio(op_s, period),
             "harmonics_pv": harmonic_ratio(y_s, period),
             "spectral_phase": spectral_phase(op_s, y_s, period),

@@ -63,10 +63,10 @@ def find(y):
     return max(oscillating, key=lambda w: (min(w.regularity, 10.0), w.correlation))
 
 
-def smoothed(values, period):
+def smoothed(values, period, share=1.0):
     """A centred moving average over a tenth of the period (measurement noise off, the cycle's
-    shape kept: a sine loses 1.6 %)."""
-    width = max(1, int(round(period / 10)))
+    shape kept: a sine loses 1.6 %), or `share` of that width."""
+    width = max(1, int(round(share * period / 10)))
     if width == 1:
         return values.astype(float)
     kernel = np.full(width, 1.0 / width)

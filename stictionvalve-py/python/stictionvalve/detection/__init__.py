@@ -159,9 +159,8 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
     op_w, y_w = record.op[window], oscillation.detrended(y[window])
     figures = {}
     if math.isfinite(cycle.period):
-        hidden = any(q.kind in ("compression", "quantisation") for q in record.quality)
         figures = features.figures(op_w, y_w, cycle.period, cycle.regularity,
-                                   cycle.correlation, noise_hidden=hidden)
+                                   cycle.correlation, noise_hidden=record.noise_hidden)
     if process is None:
         # Read as self-regulating: on the synthetic benchmark OP's shape told sticky loops
         # from the rest for integrating loops too, and no reading of the process type from a

@@ -64,7 +64,7 @@ def shape_index(signal, period, noise_hidden=False):
     smooth = oscillation.smoothed(signal, period)
     reference = oscillation.band_passed(smooth, period, 0.3, 3.0)
     share = 1.0 if noise_hidden else min(1.0, noise_share(signal, period) / NOISE_FREE)
-    fitted = oscillation.smoothed(signal, period, share)
+    fitted = smooth if share == 1.0 else oscillation.smoothed(signal, period, share)
     return shape.stiction_index(fitted - np.mean(fitted), reference)
 
 

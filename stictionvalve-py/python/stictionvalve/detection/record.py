@@ -22,6 +22,8 @@ QUANTISED_LEVELS = 0.1  # fewer distinct values than this share of the samples
 # Quantised values lie on a grid: every step between two levels is a whole number of the
 # smallest, to within this share of it (a compressed signal holds arbitrary values).
 QUANTUM_TOLERANCE = 0.05
+# The findings whose mending leaves signals without their noise (`Record.noise_hidden`).
+NOISE_HIDING = ("compression", "quantisation")
 MOVING_SP_SHARE = 0.3  # a set point that changes on more samples than this moves
 MAX_GAP_SHARE = 0.2
 MIN_SAMPLES = 100
@@ -60,6 +62,12 @@ class Record:
     op_in_percent: bool
     quality: list = field(default_factory=list)
     cannot_tell: str = None  # the reason, when the record cannot answer
+
+    @property
+    def noise_hidden(self):
+        """Whether the mending hid the signals' noise: compression's straight lines between
+        stored points, a quantised PV's steps (and the OP the controller made of them)."""
+        return any(finding.kind in NOISE_HIDING for finding in self.quality)
 
 
 def _array(values, name):

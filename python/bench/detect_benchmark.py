@@ -252,7 +252,17 @@ def targets(cases):
         "seconds_sticky": float(np.median([c.seconds for c in cases
                                            if c.detection.stiction is True] or [math.nan])),
         "counts": (len(cases), len(cycling), len(free), len(hits), len(visible)),
+        # How sure a call is (combine.SURE_SCORE): (calls, sticky among them) of the sure
+        # ones and of the borderline ones.
+        "sure": _calls(cases, lambda score: score >= combine.SURE_SCORE),
+        "borderline": _calls(cases, lambda score: score < combine.SURE_SCORE),
     }
+
+
+def _calls(cases, band):
+    """(calls, sticky among them) of the records called sticky whose score is in `band`."""
+    called = [c for c in cases if c.detection.stiction is True and band(c.detection.score)]
+    return len(called), sum(c.sticky for c in called)
 
 
 def score_figure(cases, path):
@@ -314,7 +324,10 @@ def section(out_dir, count=BENCH_RECORDS):
         f"{_share(measured['s_inside'])} of them, the true J in `J_range` on "
         f"{_share(measured['j_inside'])}; `detect` takes "
         f"{measured['seconds']:.2f} s a record (median; {_fmt(measured['seconds_sticky'])} s "
-        "where it quantifies S and J) on this machine.",
+        "where it quantifies S and J) on this machine. How sure a call is: of the "
+        f"{measured['sure'][0]} scored {combine.SURE_SCORE:g} or more, {measured['sure'][1]} "
+        f"are sticky; of the {measured['borderline'][0]} borderline ones (under "
+        f"{combine.SURE_SCORE:g}, which `detect`'s reason says), {measured['borderline'][1]}.",
         "Each method against the truth, on the records a verdict is asked of (sticky ones "
         "whose PV cycles, every stiction-free one; 'cannot tell' counts as not sticky):",
         method_table(asked),

@@ -116,6 +116,11 @@ def main():
     for threshold in (0.2, 0.3, 0.4, 0.5, 0.6):
         called = (scores >= threshold) & seen
         print(f"  {threshold:.1f}: {np.mean(called[y == 1]):.3f} {np.mean(called[y == 0]):.3f}")
+    called = (scores >= combine.STICTION_SCORE) & seen
+    sure = called & (scores >= combine.SURE_SCORE)
+    for name, part in (("borderline", called & ~sure), ("sure", sure)):
+        print(f"  {name} calls (SURE_SCORE {combine.SURE_SCORE:g}): {int(part.sum())}, "
+              f"{int(part[y == 1].sum())} of them sticky")
     print(f"the predicted Hammerstein test's threshold (either test, score >= "
           f"{combine.STICTION_SCORE}): sticky called, stiction-free called (counts)")
     simulated = np.array([combine.passes(s["hammerstein"], combine.HAMMERSTEIN_LR) is True

@@ -454,3 +454,21 @@ def test_the_hammerstein_verdict_is_a_python_bool_for_numpy_statistics():
     assert combine.passes(np.float64(combine.HAMMERSTEIN_LR + 1), combine.HAMMERSTEIN_LR) is True
     assert combine.passes(np.float64(combine.HAMMERSTEIN_LR - 1), combine.HAMMERSTEIN_LR) is False
     assert combine.passes(np.float64("nan"), combine.HAMMERSTEIN_LR) is None
+
+
+def test_a_sticky_call_under_the_sure_score_says_it_is_borderline():
+    # How sure: a call under SURE_SCORE was right about half the time on the synthetic records
+    # (combine.SURE_SCORE's figures), and says so; a sure call and a stiction-free verdict
+    # do not.
+    from stictionvalve.detection import Method, combine
+
+    methods = [Method("oscillation", True, 3.0, "", ""),
+               Method("curve_fitting", True, 0.8, "", "")]
+    below = combine.SURE_SCORE - 0.01
+    assert "borderline" in combine.reason(methods, True, 120.0, below)
+    assert "borderline" not in combine.reason(methods, True, 120.0, combine.SURE_SCORE)
+    assert "borderline" not in combine.reason(methods, False, 120.0, below)
+    # The textbook sticky loop is a sure call.
+    op, pv = plain_loop(fs=3.0, fd=1.5)
+    found = detect(op, pv, ts=1.0)
+    assert found.score >= combine.SURE_SCORE and "borderline" not in found.reason

@@ -198,7 +198,7 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
                          methods=found, period=cycle.period * record.ts, **base)
     stiction = bool(cycle.oscillates) and combine.sticky(score, figures)
     detection = Detection(stiction, score, combine.reason(found, stiction, cycle.period *
-                                                           record.ts), methods=found,
+                                                           record.ts, score), methods=found,
                           period=cycle.period * record.ts, **base)
     ellipse = bicoherence.apparent_stiction(oscillation.band_passed(op_w, cycle.period),
                                             oscillation.band_passed(y_w, cycle.period))

@@ -9,7 +9,7 @@ the score reaches STICTION_SCORE and the Hammerstein test (`hammerstein`) passes
 simulated from OP (HAMMERSTEIN_LR) or predicted one step ahead (PREDICTION_LR): the shape of
 the cycle says stick-slip, and a sticky valve explains PV from OP better than a linear one
 (a cycle from aggressive tuning has a stick-slip shape when it is sampled slowly, but is
-linear between OP and PV).
+linear between OP and PV). A sticky call scored under SURE_SCORE says it is borderline.
 """
 
 import math
@@ -22,6 +22,14 @@ from . import combined_model
 # called sticky and 5.6 % of the stiction-free ones that cycle at 0.3; 77 % and 3.6 % at 0.4;
 # 84 % and 9.0 % at 0.2. Most stiction-free records do not cycle, so of them all it is less.
 STICTION_SCORE = 0.3
+# How sure a sticky call is. Of the model's own training records (seed 7001, 3000) that this
+# model calls sticky, 103 of the 106 that score 0.7 or more are sticky, and 30 of the 52 that
+# score between STICTION_SCORE and 0.7 (`train_combined.py` prints the split for the model it
+# writes); on the development seeds 3033, 4040 and 5050 (600 records each) 67 of 70 and 17 of
+# 32, and 15 of their 18 false alarms score under 0.7. So a call under SURE_SCORE is said to
+# be borderline: about a coin toss, worth a travel test before the valve is pulled.
+SURE_SCORE = 0.7
+BORDERLINE_RIGHT = "about half"  # of the sticky calls under SURE_SCORE
 
 # The Hammerstein test's thresholds on samples x ln(L_linear / L_valve), chi-squared with two
 # degrees of freedom for a linear valve: 13.8 at p = 0.001. With PV simulated from OP, twice
@@ -68,12 +76,17 @@ def score(figures):
     return 1.0 / (1.0 + math.exp(-max(min(z, 50.0), -50.0)))
 
 
-def reason(methods, stiction, period_s):
+def reason(methods, stiction, period_s, score):
     agreeing = [m.name for m in methods if m.verdict is stiction and m.name != "oscillation"]
     said = ", ".join(agreeing) if agreeing else "no single method alone"
     if stiction:
-        return (f"the loop cycles every {period_s:.4g} s with the signature of a sticky valve "
-                f"(agreeing: {said})")
+        found = (f"the loop cycles every {period_s:.4g} s with the signature of a sticky valve "
+                 f"(agreeing: {said})")
+        if score < SURE_SCORE:
+            found += (f"; a borderline call (score under {SURE_SCORE:g}: {BORDERLINE_RIGHT} "
+                      "such calls on the synthetic records were right): a travel test in manual "
+                      "tells")
+        return found
     cycle = next((m for m in methods if m.name == "oscillation"), None)
     if cycle is not None and not cycle.verdict:
         return (f"the loop moves with a period near {period_s:.4g} s but does not cycle "

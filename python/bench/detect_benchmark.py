@@ -252,16 +252,16 @@ def targets(cases):
         "seconds_sticky": float(np.median([c.seconds for c in cases
                                            if c.detection.stiction is True] or [math.nan])),
         "counts": (len(cases), len(cycling), len(free), len(hits), len(visible)),
-        # How sure a call is (combine.SURE_SCORE): (calls, sticky among them) of the sure
-        # ones and of the borderline ones.
-        "sure": _calls(cases, lambda score: score >= combine.SURE_SCORE),
-        "borderline": _calls(cases, lambda score: score < combine.SURE_SCORE),
+        # How sure a call is (combine.borderline): (calls, sticky among them) of each kind.
+        "sure": _calls(cases, borderline=False),
+        "borderline": _calls(cases, borderline=True),
     }
 
 
-def _calls(cases, band):
-    """(calls, sticky among them) of the records called sticky whose score is in `band`."""
-    called = [c for c in cases if c.detection.stiction is True and band(c.detection.score)]
+def _calls(cases, borderline):
+    """(calls, sticky among them) of the sticky calls that are (or are not) borderline."""
+    called = [c for c in cases if c.detection.stiction is True
+              and combine.borderline(c.detection.score) == borderline]
     return len(called), sum(c.sticky for c in called)
 
 

@@ -117,7 +117,7 @@ def main():
         called = (scores >= threshold) & seen
         print(f"  {threshold:.1f}: {np.mean(called[y == 1]):.3f} {np.mean(called[y == 0]):.3f}")
     called = (scores >= combine.STICTION_SCORE) & seen
-    sure = called & (scores >= combine.SURE_SCORE)
+    sure = called & ~combine.borderline(scores)
     for name, part in (("borderline", called & ~sure), ("sure", sure)):
         print(f"  {name} calls (SURE_SCORE {combine.SURE_SCORE:g}): {int(part.sum())}, "
               f"{int(part[y == 1].sum())} of them sticky")

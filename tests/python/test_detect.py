@@ -465,6 +465,7 @@ def test_a_sticky_call_under_the_sure_score_says_it_is_borderline():
     methods = [Method("oscillation", True, 3.0, "", ""),
                Method("curve_fitting", True, 0.8, "", "")]
     below = combine.SURE_SCORE - 0.01
+    assert combine.borderline(below) and not combine.borderline(combine.SURE_SCORE)
     assert "borderline" in combine.reason(methods, True, 120.0, below)
     assert "borderline" not in combine.reason(methods, True, 120.0, combine.SURE_SCORE)
     assert "borderline" not in combine.reason(methods, False, 120.0, below)

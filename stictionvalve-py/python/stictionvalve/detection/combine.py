@@ -76,13 +76,18 @@ def score(figures):
     return 1.0 / (1.0 + math.exp(-max(min(z, 50.0), -50.0)))
 
 
+def borderline(score):
+    """Whether a sticky call of this score (or array of scores) is borderline (SURE_SCORE)."""
+    return score < SURE_SCORE
+
+
 def reason(methods, stiction, period_s, score):
     agreeing = [m.name for m in methods if m.verdict is stiction and m.name != "oscillation"]
     said = ", ".join(agreeing) if agreeing else "no single method alone"
     if stiction:
         found = (f"the loop cycles every {period_s:.4g} s with the signature of a sticky valve "
                  f"(agreeing: {said})")
-        if score < SURE_SCORE:
+        if borderline(score):
             found += (f"; a borderline call (score under {SURE_SCORE:g}: {BORDERLINE_RIGHT} "
                       "such calls on the synthetic records were right): a travel test in manual "
                       "tells")

@@ -47,9 +47,11 @@ fn contiguous<'a>(array: &'a PyReadonlyArray1<'_, f64>) -> std::borrow::Cow<'a, 
 }
 
 /// OP, PV, MV and stuck of a PI loop around the named valve (`valve::closed_loop`:
-/// the formulas are there); a ValueError that names what is wrong otherwise.
+/// the formulas are there; `lag` is the measurement's lag pole, 0 for none); a ValueError that
+/// names what is wrong otherwise.
 #[pyfunction]
-#[pyo3(signature = (sp, load, noise, *, model, fs, fd, pole, gain, offset, delay, kc, ki, op0, y0))]
+#[pyo3(signature = (sp, load, noise, *, model, fs, fd, pole, gain, offset, delay, kc, ki, op0, y0,
+                    lag=0.0))]
 #[allow(clippy::too_many_arguments)] // keyword-only in Python: each is named at the call
 fn simulate_loop<'py>(
     py: Python<'py>,
@@ -67,6 +69,7 @@ fn simulate_loop<'py>(
     ki: f64,
     op0: f64,
     y0: f64,
+    lag: f64,
 ) -> PyResult<LoopTrace<'py>> {
     use valve::closed_loop::{Controller, Drive, Process, Start, simulate};
     let (sp, load, noise) = (contiguous(&sp), contiguous(&load), contiguous(&noise));
@@ -80,6 +83,7 @@ fn simulate_loop<'py>(
         gain,
         offset,
         delay,
+        lag,
     };
     let controller = Controller { kc, ki };
     let start = Start { op: op0, y: y0 };

@@ -14,7 +14,7 @@ import pytest
 
 from stictionvalve.dataset import Settings, partition, read
 from stictionvalve.dataset.plant import (Artefacts, dead_band, external_load, gain_margin,
-                                         plant_record)
+                                         plant_record, tuned_for_lag)
 from stictionvalve.dataset.distribution import draw
 
 CLI = Path(sys.executable).with_name("stictionvalve")
@@ -39,6 +39,62 @@ def test_each_artefact_shows_in_the_record():
     assert np.all(frozen.pv[150:] == frozen.pv[150])
     cascade = plant_record(3, 1, 300, Artefacts(cascade=True))
     assert np.mean(cascade.sp[1:] != cascade.sp[:-1]) > 0.9
+
+
+def test_a_measurement_lag_filters_the_process_output_into_pv():
+    # The loop's own valve positions through the process and then the lag, in plain Python
+    # (the formulas of valve::closed_loop), give the recorded PV: the lag sits between the
+    # process and the measurement, inside the loop.
+    lag_s = 8.0
+    record = plant_record(5, 3, 400, Artefacts(lag=lag_s), stiction=True)
+    spec, drive = draw(5, 3, 400)
+    pole, gain, offset = spec.difference_equation()
+    lag = np.exp(-1.0 / lag_s)
+    y = z = spec.pv0
+    inputs, expected = [], []
+    for k in range(400):
+        expected.append(z + drive.noise[k])
+        inputs.append(record.mv[k] + drive.load[k])
+        delayed = inputs[k - spec.dead_time] if k >= spec.dead_time else spec.op0
+        y = pole * y + gain * delayed + offset
+        z = lag * z + (1 - lag) * y
+    assert np.allclose(record.pv, expected, rtol=0, atol=1e-9)
+    assert not np.allclose(record.pv, plant_record(5, 3, 400, stiction=True).pv)
+    with pytest.raises(ValueError, match="lag"):
+        plant_record(5, 3, 100, Artefacts(lag=-1.0))
+
+
+def test_a_lagged_loop_is_tuned_by_simc_on_the_half_rules_model():
+    from dataclasses import replace
+
+    spec, _ = draw(5, 3, 10)
+    first_order = replace(spec, process="fopdt", gain=2.0, time_constant=10.0, dead_time=2,
+                          tc=4.0, pv0=2.0 * spec.op0)  # at rest
+    # A lag of 4 s: dead time 2 + 2 = 4 s, time constant 10 + 2 = 12 s, tc 4 x 4 / 2 = 8 s;
+    # kc = 12 / (2 (8 + 4)) = 0.5, Ti = min(12, 4 (8 + 4)) = 12 s.
+    tuned = tuned_for_lag(first_order, 4.0)
+    assert (tuned.tc, tuned.kc, tuned.ti) == pytest.approx((8.0, 0.5, 12.0))
+    # Behind an integrator (k' 0.01) all of the lag is dead time: 2 + 4 = 6 s, tc 12 s;
+    # kc = 1 / (0.01 (12 + 6)), Ti = 4 (12 + 6) = 72 s.
+    level = tuned_for_lag(replace(first_order, process="integrating", gain=0.01), 4.0)
+    assert (level.tc, level.kc, level.ti) == pytest.approx((12.0, 1 / 0.18, 72.0))
+    assert tuned_for_lag(first_order, 0.0) is first_order
+    # The gain margin counts the lag: simulated with it (the Rust loop), a linear loop whose
+    # PI gains are 0.9 times the margin's rings down after a set-point step, 1.1 times up.
+    from stictionvalve._native import simulate_loop
+
+    margin = gain_margin(tuned, 4.0)
+    pole, gain, offset = tuned.difference_equation()
+    n = 3000
+    sp, zeros = np.full(n, tuned.pv0 + 0.01), np.zeros(n)
+    for factor, grows in ((0.9, False), (1.1, True)):
+        kc, ki = (factor * margin * g for g in tuned.controller())
+        _, pv, _, _ = simulate_loop(sp, zeros, zeros, model="revised", fs=0.0, fd=0.0,
+                                    pole=pole, gain=gain, offset=offset, delay=tuned.dead_time,
+                                    kc=kc, ki=ki, op0=tuned.op0, y0=tuned.pv0,
+                                    lag=np.exp(-1.0 / 4.0))
+        swing = [np.ptp(pv[k:k + 200]) for k in (200, 1000)]
+        assert (swing[1] > swing[0]) == grows, (factor, swing)
 
 
 def test_an_outside_oscillation_sets_the_period_of_a_linear_loop():
@@ -116,6 +172,11 @@ def test_a_sweeps_outside_load_takes_its_wave_and_says_it(tmp_path):
     sine.mkdir()
     _settings_file(sine, Settings(loops=2, seed=7, samples=300, external=4.0))
     assert "external_shape" not in json.loads((sine / "sweep.json").read_text())
+    assert "lag" not in json.loads((sine / "sweep.json").read_text())
+    lagged = tmp_path / "lagged"
+    lagged.mkdir()
+    _settings_file(lagged, Settings(loops=2, seed=7, samples=300, lag=20.0))
+    assert json.loads((lagged / "sweep.json").read_text())["lag"] == 20.0
 
 
 @pytest.mark.parametrize("args,message", [
@@ -123,6 +184,7 @@ def test_a_sweeps_outside_load_takes_its_wave_and_says_it(tmp_path):
     (["--workers", "0"], "--workers 0"),
     (["--every", "0"], "--every 0"),
     (["--compression", "-1"], "--compression -1"),
+    (["--lag", "-5"], "--lag -5"),
     (["--external-shape", "square"], "give its amplitude with --external"),
     (["--engine", "fmu", "--every", "10"], "native engine only"),
 ])

@@ -1,16 +1,20 @@
 //! A sticky valve in a closed loop, one sample per period: a PI controller, one of the valve
-//! models, and a first-order (or integrating) process with dead time. The engine behind the
+//! models, and a first-order (or integrating) process with dead time, measured through an
+//! optional first-order lag. The engine behind the
 //! Python package's labelled datasets (`stictionvalve sweep`); its arithmetic is written out
 //! step by step so that a driver of the FMU (the sweep's `--engine fmu`) can repeat it exactly.
 //!
-//! At sample k, with PV_k = y_k + noise_k measured:
+//! At sample k, with PV_k = z_k + noise_k measured:
 //!   e_k  = SP_k - PV_k,  raw = kc * e_k + I_k,
 //!   I_k+1 = I_k + ki * e_k while 0 < raw < 100 (conditional integration: no wind-up),
 //!   OP_k = raw limited to 0..100,  MV_k = the valve's sample of OP_k,
 //!   u_k  = MV_k + load_k (the load enters at the process input, in % of travel),
-//!   y_k+1 = pole * y_k + gain * u_(k-delay) + offset,   u before sample 0 = OP at rest.
+//!   y_k+1 = pole * y_k + gain * u_(k-delay) + offset,   u before sample 0 = OP at rest,
+//!   z_k+1 = lag * z_k + (1 - lag) * y_k+1,   z_0 = y_0 (lag 0: z = y).
 //! A first-order process has pole = exp(-Ts/tau), gain = K (1 - pole), offset 0; an integrating
-//! one pole = 1, gain = k' Ts, offset = -k' Ts u_balance. The valve rests at the starting OP.
+//! one pole = 1, gain = k' Ts, offset = -k' Ts u_balance. The lag, exp(-Ts/tau_m), is a
+//! transmitter's damping or a second capacity: plant loops are seldom first order, and their
+//! PV is rounder than a first-order process makes it. The valve rests at the starting OP.
 
 use std::fmt;
 
@@ -24,6 +28,8 @@ pub struct Process {
     pub offset: f64,
     /// Dead time in samples.
     pub delay: usize,
+    /// The measurement's lag pole z (0 <= lag < 1; 0 for none): see the module's formulas.
+    pub lag: f64,
 }
 
 /// The PI controller: proportional gain and the integral gain per sample (kc Ts / Ti).
@@ -166,6 +172,12 @@ pub fn simulate(
             value: start.op,
         });
     }
+    if !(0.0..1.0).contains(&process.lag) {
+        return Err(LoopError::Parameter {
+            what: "lag",
+            value: process.lag,
+        });
+    }
     let n = drive.check()?;
     if process.delay >= n {
         return Err(LoopError::Parameter {
@@ -194,9 +206,9 @@ fn run(
     };
     // u_k for every k so far: the delayed input is u[k - delay], OP at rest before sample 0.
     let mut inputs = Vec::with_capacity(n);
-    let (mut integral, mut y) = (start.op, start.y);
+    let (mut integral, mut y, mut measured) = (start.op, start.y, start.y);
     for k in 0..n {
-        let pv = y + drive.noise[k];
+        let pv = measured + drive.noise[k];
         if !pv.is_finite() {
             return Err(LoopError::Diverged { index: k });
         }
@@ -214,6 +226,7 @@ fn run(
             start.op
         };
         y = process.pole * y + process.gain * delayed + process.offset;
+        measured = process.lag * measured + (1.0 - process.lag) * y;
         trace.op.push(op);
         trace.pv.push(pv);
         trace.mv.push(out.mv);
@@ -239,6 +252,7 @@ mod tests {
         gain: 1.0,
         offset: 0.0,
         delay: 0,
+        lag: 0.0,
     };
 
     #[test]
@@ -286,6 +300,29 @@ mod tests {
     }
 
     #[test]
+    fn the_measurement_lag_filters_what_the_controller_sees_by_hand() {
+        // y_k+1 = u_k, lag 0.5: z_k+1 = (z_k + y_k+1) / 2; kc = 0.5, ki = 0, SP 8, start OP 0.
+        let sp = [8.0; 3];
+        let zeros = [0.0; 3];
+        let process = Process {
+            lag: 0.5,
+            ..NO_PROCESS
+        };
+        let trace = simulate(
+            "revised",
+            (0.0, 0.0),
+            process,
+            Controller { kc: 0.5, ki: 0.0 },
+            Start { op: 0.0, y: 0.0 },
+            drive(&sp, &zeros),
+        )
+        .unwrap();
+        // k=0: PV 0, OP 4, y=4, z=2; k=1: PV 2, OP 3, y=3, z=2.5; k=2: PV 2.5, OP 2.75.
+        assert_eq!(trace.pv, [0.0, 2.0, 2.5]);
+        assert_eq!(trace.op, [4.0, 3.0, 2.75]);
+    }
+
+    #[test]
     fn a_sticky_valve_holds_until_the_op_moves_past_its_band() {
         // fs = fd = 2 (S = 4, J = 0): the revised valve stays at rest until |OP - MV| > S.
         let sp = [1.0; 3];
@@ -298,6 +335,7 @@ mod tests {
                 gain: 0.0,
                 offset: 0.0,
                 delay: 0,
+                lag: 0.0,
             },
             Controller { kc: 1.0, ki: 0.0 },
             Start { op: 50.0, y: 0.0 },
@@ -345,6 +383,12 @@ mod tests {
             )
             .contains("op0")
         );
+        for lag in [-0.1, 1.0, f64::NAN] {
+            let lagged = Process { lag, ..NO_PROCESS };
+            assert!(
+                err("revised", (0.0, 0.0), lagged, start, drive(&zeros, &zeros)).contains("lag")
+            );
+        }
         let unstable = Process {
             pole: 1e300,
             ..NO_PROCESS

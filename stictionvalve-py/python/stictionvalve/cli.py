@@ -167,7 +167,8 @@ def sweep_command(args):
                         fmu=str(Path(args.fmu).resolve()) if args.engine == "fmu" else "",
                         every=args.every, compression=args.compression, quantum=args.quantum,
                         cascade=args.cascade, external=args.external,
-                        external_shape=args.external_shape, fault=args.fault or "")
+                        external_shape=args.external_shape, fault=args.fault or "",
+                        lag=args.lag)
     try:
         outcome = run(settings, args.out, scheduler=args.scheduler, workers=args.workers,
                       progress=not args.quiet, verbose=args.verbose)
@@ -258,6 +259,9 @@ def parser():
                        default="sine", help="the outside load's wave (square: an upstream "
                        "sticky valve's slips, through a lag)")
     plant.add_argument("--fault", choices=["dead", "frozen"], help="a sensor fault on PV")
+    plant.add_argument("--lag", type=float, default=0.0,
+                       help="a first-order lag of this many seconds between the process and PV "
+                       "(a transmitter's damping, a second tank): a second-order loop")
     from .extras import MissingExtra
 
     try:

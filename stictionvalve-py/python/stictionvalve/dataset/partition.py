@@ -40,13 +40,14 @@ LABEL_SCHEMA = pa.schema([
 
 
 ARTEFACT_FIELDS = ("every", "compression", "quantum", "cascade", "external", "external_shape",
-                   "fault")
+                   "fault", "lag")
 
 
 @dataclass(frozen=True)
 class Settings:
     """What a sweep is: the same settings and seed give the same bytes. The plant artefacts
-    (`plant.Artefacts`: every, compression, quantum, cascade, external and its shape, fault)
+    (`plant.Artefacts`: every, compression, quantum, cascade, external and its shape, fault,
+    lag)
     are off by
     default; with any of them on, each loop is read as a historian would (`plant.plant_record`,
     native engine only) and `samples` counts the samples kept."""
@@ -64,6 +65,7 @@ class Settings:
     external: float = 0.0  # amplitude, % of travel (the period is drawn per loop)
     external_shape: str = "sine"  # or "triangle", "square" (`plant.external_load`)
     fault: str = ""
+    lag: float = 0.0  # s, a first-order lag between the process and PV
 
     def artefacts_set(self):
         """{name: value} of the plant artefacts that differ from their defaults."""
@@ -80,7 +82,8 @@ class Settings:
         return Artefacts(every=self.every, compression=self.compression, quantum=self.quantum,
                          cascade=self.cascade,
                          external=(self.external, None) if self.external else None,
-                         external_shape=self.external_shape, fault=self.fault or None)
+                         external_shape=self.external_shape, fault=self.fault or None,
+                         lag=self.lag)
 
     @property
     def partitions(self):

@@ -21,6 +21,11 @@ is simulated at the sweep's 1 s by the Rust core, then read as a historian would
   wave (`external_load`): "sine", "triangle" (a load that ramps up and down, an upstream level)
   or "square" (an upstream sticky valve's slips, through a lag of a tenth of the period: the
   look-alike that OP and PV alone cannot always tell from stiction);
+- `lag`: a first-order lag of `lag` seconds between the process and PV (a transmitter's damping,
+  a thermowell, a second tank), inside the loop, so the controller sees it too: plant loops
+  are seldom first order, and a second lag rounds PV's square wave towards a sine. The PI is
+  tuned for the loop it has (`tuned_for_lag`), as its own step test would tune it: tuned for
+  the first-order process alone, most such loops were unstable and cycled between OP's limits;
 - `fault`: `"dead"` (PV constant at a tiny value from the start, a failed transmitter) or
   `"frozen"` (PV holds its value from the middle of the record on).
 
@@ -50,6 +55,7 @@ class Artefacts:
     external_shape: str = "sine"  # or "triangle", "square" (`external_load`)
     fault: str = None  # "dead" or "frozen"
     sp_steps: bool = True  # the sweep's set-point steps; False: SP constant at PV's start
+    lag: float = 0.0  # s, the measurement's lag (0: none)
 
 
 @dataclass(frozen=True)
@@ -132,11 +138,15 @@ def plant_record(seed, index, samples=751, artefacts=Artefacts(), stiction=None,
         scale = 0.02 * max(abs(spec.pv0), 1.0)
         walk = np.cumsum(rng.normal(0.0, scale * 0.05, fine))
         sp = sp + walk - walk[0]
+    if not (artefacts.lag >= 0 and math.isfinite(artefacts.lag)):
+        raise ValueError(f"lag = {artefacts.lag} s must be a finite number >= 0")
+    spec = tuned_for_lag(spec, artefacts.lag)
     pole, gain, offset = spec.difference_equation()
     kc, ki = (controller_gain * gain for gain in spec.controller())
     op, pv, mv, stuck = simulate_loop(sp, load, drive.noise, model=spec.model, fs=spec.fs,
                                  fd=spec.fd, pole=pole, gain=gain, offset=offset,
-                                 delay=spec.dead_time, kc=kc, ki=ki, op0=spec.op0, y0=spec.pv0)
+                                 delay=spec.dead_time, kc=kc, ki=ki, op0=spec.op0, y0=spec.pv0,
+                                 lag=lag_pole(artefacts.lag))
     op, pv, sp, mv, stuck = op[::every], pv[::every], sp[::every], mv[::every], stuck[::every]
     pv_true = pv
     if artefacts.compression > 0:
@@ -156,16 +166,45 @@ def plant_record(seed, index, samples=751, artefacts=Artefacts(), stiction=None,
                        artefacts=artefacts, mv=mv, stuck=stuck)
 
 
-def gain_margin(spec):
+def lag_pole(lag):
+    """The pole, per 1 s sample, of a first-order lag of `lag` seconds (0 for none)."""
+    return math.exp(-TS / lag) if lag > 0 else 0.0
+
+
+def tuned_for_lag(spec, lag):
+    """`spec` with its PI tuned for the process measured through a lag of `lag` s: SIMC
+    (Skogestad, J. Process Control 13, 2003, 291-309) on the half rule's first-order model,
+    the lag adding half of itself to the dead time and half to the time constant (all of it to
+    the dead time behind an integrator), and the closed-loop time constant tc kept in its
+    ratio to the dead time. `spec` itself without a lag."""
+    if lag <= 0:
+        return spec
+    dead_time = spec.dead_time * TS
+    if spec.process == "integrating":
+        effective = dead_time + lag
+        tc = spec.tc * effective / dead_time
+        kc, ti = 1.0 / (spec.gain * (tc + effective)), 4.0 * (tc + effective)
+    else:
+        effective, time_constant = dead_time + lag / 2, spec.time_constant + lag / 2
+        tc = spec.tc * effective / dead_time
+        kc = time_constant / (spec.gain * (tc + effective))
+        ti = min(time_constant, 4.0 * (tc + effective))
+    return replace(spec, tc=tc, kc=kc, ti=ti)
+
+
+def gain_margin(spec, lag=0.0):
     """The factor on the controller's gain at which the loop (linear valve) would be at the
-    edge of stability: 1 / |L| where the phase of L = C G reaches -180 degrees, for the
-    discrete PI C(z) = kc + ki / (1 - 1/z) and process G(z) = gain z^-(delay + 1) / (1 - pole
-    / z), on a fine grid of frequencies."""
+    edge of stability: 1 / |L| where the phase of L = C G M reaches -180 degrees, for the
+    discrete PI C(z) = kc + ki / (1 - 1/z), process G(z) = gain z^-(delay + 1) / (1 - pole
+    / z) and measurement M(z) = (1 - m) / (1 - m / z), m = lag_pole(lag), on a fine grid of
+    frequencies."""
     pole, gain, _ = spec.difference_equation()
     kc, ki = spec.controller()
+    m = lag_pole(lag)
     omega = np.linspace(1e-4, math.pi, 200_000)
     z = np.exp(1j * omega)
-    loop = (kc + ki / (1 - 1 / z)) * gain * z ** (-(spec.dead_time + 1)) / (1 - pole / z)
+    loop = ((kc + ki / (1 - 1 / z)) * gain * z ** (-(spec.dead_time + 1)) / (1 - pole / z)
+            * (1 - m) / (1 - m / z))
     phase = np.unwrap(np.angle(loop))
     crossing = np.flatnonzero(phase <= -math.pi)
     if crossing.size == 0:

@@ -73,7 +73,7 @@ def _check(settings):
         raise ValueError(f"--seed {settings.seed}: a seed is a whole number >= 0")
     if settings.every < 1 or settings.every > 3600:
         raise ValueError(f"--every {settings.every}: keep one sample in 1 to 3600")
-    for name in ("compression", "quantum", "external"):
+    for name in ("compression", "quantum", "external", "lag"):
         value = getattr(settings, name)
         if not (value >= 0 and value < float("inf")):
             raise ValueError(f"--{name} {value}: must be a finite number >= 0")
@@ -89,7 +89,7 @@ def _check(settings):
         raise ValueError(f"--fault {settings.fault!r}: 'dead' or 'frozen'")
     if settings.artefacts is not None and settings.engine != "native":
         raise ValueError("the plant artefacts (--every, --compression, --quantum, --cascade, "
-                         "--external, --fault) are simulated by the native engine only")
+                         "--external, --fault, --lag) are simulated by the native engine only")
     if settings.engine == "fmu" and not Path(settings.fmu).is_file():
         raise ValueError(f"--fmu {settings.fmu!r}: the fmu engine needs the packaged FMU")
 

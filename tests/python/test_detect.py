@@ -165,6 +165,20 @@ def test_a_dead_transmitter_cannot_tell_and_says_so():
     assert [q.kind for q in found.quality] == ["dead_pv"]
 
 
+def test_a_controller_that_saturates_cannot_tell_and_says_how_often():
+    # A sticky loop's cycle, OP shifted so that its lowest eighth sits at the closed seat: a
+    # fifth of the samples at 0 %, the cycle clipped by the limit and not by the valve.
+    op, pv = plain_loop(fs=3.0, fd=1.5, samples=2500)
+    clipped = np.clip(op - np.quantile(op, 0.2), 0.0, 100.0)
+    found = detect(clipped, pv, ts=1.0)
+    assert found.stiction is None and "saturates" in found.reason
+    saturated = [q for q in found.quality if q.kind == "saturated_op"]
+    assert len(saturated) == 1 and saturated[0].value == pytest.approx(0.2, abs=0.01)
+    # At the seat on a twentieth of the samples, the cycle is read.
+    nearly = np.clip(op - np.quantile(op, 0.05), 0.0, 100.0)
+    assert detect(nearly, pv, ts=1.0).stiction is not None
+
+
 def test_op_that_never_moves_cannot_tell():
     found = detect(np.full(500, 40.0), np.random.default_rng(0).normal(size=500), ts=1.0)
     assert found.stiction is None and "OP never moves" in found.reason

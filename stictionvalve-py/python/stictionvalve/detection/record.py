@@ -28,6 +28,12 @@ MOVING_SP_SHARE = 0.3  # a set point that changes on more samples than this move
 MAX_GAP_SHARE = 0.2
 MIN_SAMPLES = 100
 OP_RANGE_TOLERANCE = 1.0  # % of travel beyond 0-100 still read as percent
+# OP at a limit of travel (0 or 100 %, or beyond) on more than SATURATED_SHARE of the samples:
+# the controller saturates, and its cycle is clipped by the limits, a
+# nonlinearity of its own that the Hammerstein test and the shape figures read as a valve's
+# (loops made unstable by a second lag, which cycle between the limits, were called sticky:
+# python/bench/lagged_benchmark.py). No sticky cycle of the development seeds saturates so.
+SATURATED_SHARE = 0.1
 # A spike: one or two samples in a row far outside the signal's range (beyond the quartiles by
 # SPIKE_FENCE times their spread, past Tukey's far-out fences at 3), and the samples around
 # them inside and in agreement: a transmitter's or a link's glitch to its range's end. A slip
@@ -374,6 +380,13 @@ def prepare(op, pv, ts=None, *, time=None, sp=None, op_range=None, gaps="interpo
         quality.append(Finding("op_fraction", f"OP stays within 0-1 ({low:.4g} to {high:.4g}): "
                                "if it is a fraction of travel, give op_range = (0, 1) "
                                "(--op-range 0 1); S and J are in OP's units read as %", high))
+    saturated = float(np.mean((op <= 0.0) | (op >= 100.0)))
+    if record.op_in_percent and saturated > SATURATED_SHARE:
+        record.cannot_tell = (f"OP is at a limit of travel (0 or 100 %) on {saturated:.0%} of "
+                              "the samples: the controller saturates (out of its range, or an "
+                              "unstable loop), and a cycle clipped by the limits says nothing "
+                              "about the valve's friction")
+        quality.append(Finding("saturated_op", record.cannot_tell, saturated))
     if sp is not None:
         moving = float(np.mean(sp[1:] != sp[:-1]))
         if moving > MOVING_SP_SHARE:

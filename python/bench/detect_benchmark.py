@@ -17,7 +17,10 @@ The records (`draw_case`, seed BENCH_SEED, held out from the combined model's tr
 - tuning: a linear valve and the controller's gain at 75-95 % of the loop's gain margin;
 and one artefact each: none, historian compression (a dead band of 5-40 % of the signal's
 standard deviation), PV quantisation (0.1, 0.5 or 1 PV unit), a cascade set point moving on
-every sample, slow sampling (60 s), or the sweep's set-point steps.
+every sample, slow sampling (60 s), or the sweep's set-point steps. Half of the records
+(LAGGED_SHARE, drawn per record) are measured through a second lag (`measurement_lag`: a
+transmitter's damping or a second tank, the PI tuned for it), as most plant loops are: the
+sweep's processes alone are first order (or integrating) with dead time.
 """
 
 from dataclasses import dataclass
@@ -28,7 +31,8 @@ import time
 
 import numpy as np
 from stictionvalve.dataset.distribution import draw
-from stictionvalve.dataset.plant import EXTERNAL_SHAPES, Artefacts, gain_margin, plant_record
+from stictionvalve.dataset.plant import (EXTERNAL_SHAPES, Artefacts, gain_margin, plant_record,
+                                         tuned_for_lag)
 from stictionvalve.detection import MIN_PERIOD_SAMPLES, combine, detect, oscillation
 
 BENCH_SEED = 2026
@@ -41,6 +45,9 @@ ARTEFACTS = ("none", "compression", "quantisation", "cascade", "slow", "sp_steps
 METHODS = ("oscillation", "horch_ccf", "horch_derivative", "bicoherence", "curve_fitting",
            "hammerstein", "hammerstein_prediction")
 BANDS = [0.0, 1.0, 2.0, 4.0, 8.0, math.inf]
+# The share of records measured through a second lag (from stop 36; before it, none).
+LAGGED_SHARE = 0.5
+ORDERS = ("first order", "second lag")
 # The outside loads' periods, samples of the record: log-uniform over OUTSIDE_PERIOD, reported
 # below and above SHORT_PERIOD (where a cycle's shape is barely read).
 OUTSIDE_PERIOD = (4.0, 120.0)
@@ -65,6 +72,7 @@ class Case:
     seconds: float
     shape: str = ""  # the outside load's wave, for the external kind
     external_period: str = ""  # the outside load's period in samples, as a band
+    order: str = ORDERS[0]  # or "second lag": PV measured through `measurement_lag`
 
 
 def outside_period(rng):
@@ -73,10 +81,24 @@ def outside_period(rng):
     return math.exp(rng.uniform(math.log(low), math.log(high)))
 
 
-def draw_case(seed, index, samples, kind=None, external_period=outside_period):
+def measurement_lag(seed, index):
+    """(whether record `index` is drawn with a second lag, LAGGED_SHARE of them; the lag,
+    `Artefacts.lag` in s, it has when it is): from a generator of its own, so that the record's
+    other draws stay as they are. The lag is a tenth to a half of a first-order process's time
+    constant, 6-30 s behind an integrating one (a level's transmitter damping, a second
+    tank)."""
+    spec, _ = draw(seed, index, 10)
+    rng = np.random.default_rng(np.random.SeedSequence([seed, index, 3]))
+    scale = spec.time_constant if math.isfinite(spec.time_constant) else 60.0
+    lag = scale * float(rng.uniform(0.1, 0.5))
+    return bool(rng.uniform() < LAGGED_SHARE), lag
+
+
+def draw_case(seed, index, samples, kind=None, external_period=outside_period, lagged=None):
     """(kind, artefact, PlantRecord) of record `index`; `kind` given, the record is of that
     kind, with the rest drawn as for any record; `external_period(rng)` draws the outside
-    load's period in samples."""
+    load's period in samples; PV is measured through `measurement_lag` where it draws so,
+    or, `lagged` True or False, on every record or none."""
     rng = np.random.default_rng(np.random.SeedSequence([seed, index, 2]))
     drawn = KINDS[int(rng.choice(len(KINDS), p=[p for _, p in KINDS]))][0]
     kind = kind or drawn
@@ -99,10 +121,14 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period):
     if kind == "sticky":
         s = math.exp(rng.uniform(math.log(0.5), math.log(10.0)))
         friction = (s, s * float(rng.uniform(0.2, 1.0)))
+    drawn_lagged, lag = measurement_lag(seed, index)
+    if drawn_lagged if lagged is None else lagged:
+        options["lag"] = lag
     controller_gain = 1.0
     if kind == "tuning":
         spec, _ = draw(seed, index, 10)
-        margin = gain_margin(spec)
+        lag = options.get("lag", 0.0)
+        margin = gain_margin(tuned_for_lag(spec, lag), lag)
         controller_gain = (margin if math.isfinite(margin) else 3.0) * float(
             rng.uniform(0.75, 0.95))
     record = plant_record(seed, index, samples, Artefacts(**options),
@@ -128,7 +154,7 @@ def study(count=BENCH_RECORDS, seed=BENCH_SEED, samples=751):
             period = PERIOD_BANDS[0] if short else PERIOD_BANDS[1]
         cases.append(Case(index, kind, artefact, spec.process, record.sticky, oscillates,
                           spec.J / spec.sigma_load, spec.S, spec.J, record.ts, found, seconds,
-                          shape, period))
+                          shape, period, ORDERS[1] if record.artefacts.lag > 0 else ORDERS[0]))
     return cases
 
 
@@ -308,7 +334,8 @@ def section(out_dir, count=BENCH_RECORDS):
     text = [
         f"`stictionvalve.detect` on {n} synthetic plant records (seed {BENCH_SEED}, held out "
         "from the combined model's training seed; `python/bench/detect_benchmark.py`): 751 "
-        "samples each, sampled every 1-60 s, with historian compression, quantisation, "
+        "samples each, sampled every 1-60 s, half of them measured through a second lag, with "
+        "historian compression, quantisation, "
         "cascade set points, set-point steps or slow sampling, sticky valves, linear valves "
         "under noise, under an outside oscillation or behind an aggressively tuned "
         "controller. No real plant record was used to build or tune any of it.",
@@ -334,6 +361,8 @@ def section(out_dir, count=BENCH_RECORDS):
         "By kind of loop:", breakdown(cases, "kind", [k for k, _ in KINDS]),
         "By artefact:", breakdown(asked, "artefact", ARTEFACTS),
         "By process:", breakdown(asked, "process", ("fopdt", "integrating")),
+        "By the loop's order (half the records are measured through a second lag):",
+        breakdown(asked, "order", ORDERS),
         "Outside loads by their wave (an upstream sticky valve's square wave is the look-alike):",
         breakdown([c for c in cases if c.kind == "external"], "shape", EXTERNAL_SHAPES),
         "Outside loads by their period in samples (under 12, a cycle's shape is barely read):",
@@ -351,6 +380,7 @@ def main():
     cases = study(count, seed)
     print(method_table(scored(cases)))
     print(breakdown(cases, "kind", [k for k, _ in KINDS]))
+    print(breakdown(scored(cases), "order", ORDERS))
     print(period_table(cases))
     print(targets(cases))
 

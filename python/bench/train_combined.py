@@ -6,8 +6,13 @@ The records are the detector benchmark's kinds (`detect_benchmark.draw_case`: st
 linear valves under noise, linear valves under an outside oscillation (a sine, a triangle or an
 upstream sticky valve's lagged square wave), behind aggressive tuning; compression,
 quantisation, slow sampling, cascade set points, set-point steps) drawn with a seed of their
-own (TRAINING_SEED), so the benchmark's records (its own seed) are held out. A record is a
-positive when its valve sticks and its noise-free PV cycles (a sticky valve that does not cycle
+own (TRAINING_SEED), so the benchmark's records (its own seed) are held out. Each loop is
+drawn twice: as the sweep makes it (first order or integrating, with dead time) and measured
+through a second lag (`detect_benchmark.measurement_lag`), as most plant loops are. Trained on
+first-order loops only, the model found 51 of 76 readable sticky cycles of the development
+seeds' lagged records (4040, 5050: 600 each) and 84 of 99 of the first-order ones (3033, 4040,
+5050), with 8 of 667 and 18 of 1003 false alarms; trained on both, 54 and 84, with 8 and 16.
+A record is a positive when its valve sticks and its noise-free PV cycles (a sticky valve that does not cycle
 shows nothing to learn from), a negative when its valve is linear; only records that pass the
 detector's oscillation test are used, as only those reach the model. L2-regularised logistic
 regression on standardised figures.
@@ -57,10 +62,11 @@ def training_period(rng):
 
 def examples(count, seed=TRAINING_SEED, samples=751):
     """(figures of MODEL_FEATURES, labels, the Hammerstein figures as dicts) of the records that
-    reach the model."""
+    reach the model: `count` loops, each first order as drawn and through a second lag."""
     rows, labels, statistics = [], [], []
-    for index in range(count):
-        kind, _, record = draw_case(seed, index, samples, external_period=training_period)
+    for index, lagged in ((i, lagged) for lagged in (False, True) for i in range(count)):
+        kind, _, record = draw_case(seed, index, samples, external_period=training_period,
+                                    lagged=lagged)
         found = detect(record.op, record.pv, time=record.time, quantify_friction=False)
         # The model decides only on records that pass the oscillation test (the verdict's
         # gate), so it learns on those alone.
@@ -98,7 +104,8 @@ def main():
     weights = {name: (float(means[i]), float(spreads[i]), float(theta[i + 1]))
                for i, name in enumerate(MODEL_FEATURES)}
     lines = ['"""The combined verdict\'s logistic model, written by python/bench/train_combined.py',
-             f"from {count} synthetic plant records (seed {TRAINING_SEED}): {len(y)} with a",
+             f"from {2 * count} synthetic plant records (seed {TRAINING_SEED}: {count} loops,",
+             f"each first order and through a second lag): {len(y)} with a",
              f"cycle, {int(y.sum())} sticky; accuracy on them {accuracy:.3f}. Do not edit: train",
              'anew. Each weight is (mean, standard deviation, coefficient)."""', "",
              "MODEL = {", f"    \"intercept\": {float(theta[0])!r},", "    \"weights\": {"]

@@ -471,7 +471,7 @@ def test_the_hammerstein_verdict_is_a_python_bool_for_numpy_statistics():
 
 
 def test_a_sticky_call_under_the_sure_score_says_it_is_borderline():
-    # How sure: a call under SURE_SCORE was right about half the time on the synthetic records
+    # How sure: a call under SURE_SCORE was right about six times in ten on the synthetic records
     # (combine.SURE_SCORE's figures), and says so; a sure call and a stiction-free verdict
     # do not.
     from stictionvalve.detection import Method, combine

@@ -17,19 +17,22 @@ import math
 from . import combined_model
 
 # Chosen on the training records (python/bench/train_combined.py prints the table), never the
-# benchmark's: of the 576 that cycle in 4 samples or more (outside loads a third each sines,
-# triangles and lagged square waves), with the Hammerstein test, 80 % of the sticky ones are
-# called sticky and 5.6 % of the stiction-free ones that cycle at 0.3; 77 % and 3.6 % at 0.4;
-# 84 % and 9.0 % at 0.2. Most stiction-free records do not cycle, so of them all it is less.
+# benchmark's: of the 1283 that cycle in 4 samples or more (3000 loops, each first order and
+# through a second lag; outside loads a third each sines, triangles and lagged square waves),
+# with the Hammerstein test, 77 % of the sticky ones are called sticky and 6.3 % of the
+# stiction-free ones that cycle at 0.3; 74 % and 3.6 % at 0.4; 80 % and 8.6 % at 0.2. Most
+# stiction-free records do not cycle, so of them all it is less. (On first-order loops alone,
+# stop 35's training: 80 % and 5.6 % at 0.3.)
 STICTION_SCORE = 0.3
-# How sure a sticky call is. Of the model's own training records (seed 7001, 3000) that this
-# model calls sticky, 103 of the 106 that score 0.7 or more are sticky, and 30 of the 52 that
+# How sure a sticky call is. Of the model's own training records (seed 7001, 6000) that this
+# model calls sticky, 205 of the 211 that score 0.7 or more are sticky, and 73 of the 125 that
 # score between STICTION_SCORE and 0.7 (`train_combined.py` prints the split for the model it
-# writes); on the development seeds 3033, 4040 and 5050 (600 records each) 67 of 70 and 17 of
-# 32, and 15 of their 18 false alarms score under 0.7. So a call under SURE_SCORE is said to
-# be borderline: about a coin toss, worth a travel test before the valve is pulled.
+# writes); on the development seeds' first-order records (3033, 4040 and 5050, 600 each) 68
+# of 71 and 16 of 29, on their lagged ones (4040, 5050) 32 of 33 and 22 of 29; 20 of their
+# 24 false alarms score under 0.7. So a call under SURE_SCORE is said to be borderline:
+# little better than a coin toss, worth a travel test before the valve is pulled.
 SURE_SCORE = 0.7
-BORDERLINE_RIGHT = "about half"  # of the sticky calls under SURE_SCORE
+BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 
 # The Hammerstein test's thresholds on samples x ln(L_linear / L_valve), chi-squared with two
 # degrees of freedom for a linear valve: 13.8 at p = 0.001. With PV simulated from OP, twice

@@ -23,9 +23,10 @@ error) on two development sets of sticky records called sticky
 (`python/bench/quantify_benchmark.py`, seeds 4040 and 5050, 187 and 185 records); up to S, 0.30
 and 0.17, S 0.11 on both (0.11 and 0.09 before).
 
-Measured on the detector benchmark's 26 sticky records called sticky of 600
-(`python/bench/detect_benchmark.py`, seed 2026, held out): S comes back with a median relative
-error of 0.13 and J of 0.22. On its first 240 records, 13 called sticky: 0.15 and 0.23, and 0.12
+Measured on the detector benchmark's 22 sticky records called sticky of 600
+(`python/bench/detect_benchmark.py`, seed 2026, held out; half of them measured through a
+second lag since stop 36): S comes back with a median relative error of 0.17 and J of 0.26;
+on its 26 first-order ones before, 0.13 and 0.22. On its first 240 records, 13 called sticky: 0.15 and 0.23, and 0.12
 and 0.25 before a compressed signal's turns were put within its band (on 13 that differ by one
 record in and one out); 0.13 and 0.29 on the 14 of an earlier stop; on the 17 that the
 combined model trained on sine loads alone called sticky: 0.12 and 0.25, and 0.11 and 0.33

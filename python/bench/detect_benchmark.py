@@ -122,12 +122,14 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period, l
         s = math.exp(rng.uniform(math.log(0.5), math.log(10.0)))
         friction = (s, s * float(rng.uniform(0.2, 1.0)))
     drawn_lagged, lag = measurement_lag(seed, index)
-    if drawn_lagged if lagged is None else lagged:
-        options["lag"] = lag
+    if lagged is None:
+        lagged = drawn_lagged
+    if not lagged:
+        lag = 0.0
+    options["lag"] = lag
     controller_gain = 1.0
     if kind == "tuning":
         spec, _ = draw(seed, index, 10)
-        lag = options.get("lag", 0.0)
         margin = gain_margin(tuned_for_lag(spec, lag), lag)
         controller_gain = (margin if math.isfinite(margin) else 3.0) * float(
             rng.uniform(0.75, 0.95))

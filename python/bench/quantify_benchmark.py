@@ -1,8 +1,9 @@
 """How close S and J come: `detect` on sticky records only, the detector benchmark's recipe
 (`detect_benchmark.draw_case` with every record sticky: S log-uniform 0.5-10 %, J / S 0.2-1,
-sampled every 1-60 s, one artefact each), scored where PV cycles and the verdict is True: the
-median relative error of S and J, overall, by valve model and by process, and how often the
-true S and J lie in `detect`'s S_range and J_range. The detector benchmark's own S and J
+sampled every 1-60 s, one artefact each, half through a second lag since stop 36), scored
+where PV cycles and the verdict is True: the median relative error of S and J, overall, by
+valve model and by process, and how often the true S and J lie in `detect`'s S_range and
+J_range. The detector benchmark's own S and J
 figures rest on the 17-20 sticky records of its mix that cycle; this gives a few hundred.
 Development seeds (4040, 5050, 6060), not the benchmark's held-out 2026:
 python python/bench/quantify_benchmark.py [RECORDS] [SEED]."""

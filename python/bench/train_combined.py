@@ -12,10 +12,10 @@ through a second lag (`detect_benchmark.measurement_lag`), as most plant loops a
 first-order loops only, the model found 51 of 76 readable sticky cycles of the development
 seeds' lagged records (4040, 5050: 600 each) and 84 of 99 of the first-order ones (3033, 4040,
 5050), with 8 of 667 and 18 of 1003 false alarms; trained on both, 54 and 84, with 8 and 16.
-A record is a positive when its valve sticks and its noise-free PV cycles (a sticky valve that does not cycle
-shows nothing to learn from), a negative when its valve is linear; only records that pass the
-detector's oscillation test are used, as only those reach the model. L2-regularised logistic
-regression on standardised figures.
+A record is a positive when its valve sticks and its noise-free PV cycles (a sticky valve that
+does not cycle shows nothing to learn from), a negative when its valve is linear; only records
+that pass the detector's oscillation test are used, as only those reach the model.
+L2-regularised logistic regression on standardised figures.
 
 Run: python python/bench/train_combined.py [RECORDS]
 """

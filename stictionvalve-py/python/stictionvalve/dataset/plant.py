@@ -176,7 +176,7 @@ def tuned_for_lag(spec, lag):
     (Skogestad, J. Process Control 13, 2003, 291-309) on the half rule's first-order model,
     the lag adding half of itself to the dead time and half to the time constant (all of it to
     the dead time behind an integrator), and the closed-loop time constant tc kept in its
-    ratio to the dead time. `spec` itself without a lag."""
+    ratio to the dead time (the sweep's is 1-15 s). `spec` itself without a lag."""
     if lag <= 0:
         return spec
     dead_time = spec.dead_time * TS

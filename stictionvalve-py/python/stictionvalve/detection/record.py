@@ -29,10 +29,10 @@ MAX_GAP_SHARE = 0.2
 MIN_SAMPLES = 100
 OP_RANGE_TOLERANCE = 1.0  # % of travel beyond 0-100 still read as percent
 # OP at a limit of travel (0 or 100 %, or beyond) on more than SATURATED_SHARE of the samples:
-# the controller saturates, and its cycle is clipped by the limits, a
-# nonlinearity of its own that the Hammerstein test and the shape figures read as a valve's
-# (loops made unstable by a second lag, which cycle between the limits, were called sticky:
-# python/bench/lagged_benchmark.py). No sticky cycle of the development seeds saturates so.
+# the controller saturates, and the limits clip its cycle, a nonlinearity of their own that the
+# Hammerstein test and the shape figures read as a valve's (loops made unstable by a second
+# lag, which cycle between the limits, were called sticky: python/bench/lagged_benchmark.py).
+# No sticky cycle of the development seeds' first-order records saturates so.
 SATURATED_SHARE = 0.1
 # A spike: one or two samples in a row far outside the signal's range (beyond the quartiles by
 # SPIKE_FENCE times their spread, past Tukey's far-out fences at 3), and the samples around

@@ -81,13 +81,12 @@ def outside_period(rng):
     return math.exp(rng.uniform(math.log(low), math.log(high)))
 
 
-def measurement_lag(seed, index):
-    """(whether record `index` is drawn with a second lag, LAGGED_SHARE of them; the lag,
-    `Artefacts.lag` in s, it has when it is): from a generator of its own, so that the record's
-    other draws stay as they are. The lag is a tenth to a half of a first-order process's time
-    constant, 6-30 s behind an integrating one (a level's transmitter damping, a second
-    tank)."""
-    spec, _ = draw(seed, index, 10)
+def measurement_lag(seed, index, spec):
+    """(whether record `index` (its loop `spec`) is drawn with a second lag, LAGGED_SHARE of
+    them; the lag, `Artefacts.lag` in s, it has when it is): from a generator of its own, so
+    that the record's other draws stay as they are. The lag is a tenth to a half of a
+    first-order process's time constant, 6-30 s behind an integrating one (a level's
+    transmitter damping, a second tank)."""
     rng = np.random.default_rng(np.random.SeedSequence([seed, index, 3]))
     scale = spec.time_constant if math.isfinite(spec.time_constant) else 60.0
     lag = scale * float(rng.uniform(0.1, 0.5))
@@ -121,7 +120,8 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period, l
     if kind == "sticky":
         s = math.exp(rng.uniform(math.log(0.5), math.log(10.0)))
         friction = (s, s * float(rng.uniform(0.2, 1.0)))
-    drawn_lagged, lag = measurement_lag(seed, index)
+    spec, _ = draw(seed, index, 10)
+    drawn_lagged, lag = measurement_lag(seed, index, spec)
     if lagged is None:
         lagged = drawn_lagged
     if not lagged:
@@ -129,7 +129,6 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period, l
     options["lag"] = lag
     controller_gain = 1.0
     if kind == "tuning":
-        spec, _ = draw(seed, index, 10)
         margin = gain_margin(tuned_for_lag(spec, lag), lag)
         controller_gain = (margin if math.isfinite(margin) else 3.0) * float(
             rng.uniform(0.75, 0.95))
@@ -139,10 +138,11 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period, l
     return kind, artefact, record
 
 
-def study(count=BENCH_RECORDS, seed=BENCH_SEED, samples=751):
+def study(count=BENCH_RECORDS, seed=BENCH_SEED, samples=751, lagged=None):
+    """The benchmark's Cases; `lagged` as `draw_case` takes it."""
     cases = []
     for index in range(count):
-        kind, artefact, record = draw_case(seed, index, samples)
+        kind, artefact, record = draw_case(seed, index, samples, lagged=lagged)
         oscillates = oscillation.find(record.pv_true).oscillates
         started = time.perf_counter()
         # The set point as a user gives it: it is said where it moves, and PV is read.
@@ -247,16 +247,21 @@ def against_truth(detection, stick, slip):
             detection.J_range[0] <= slip <= detection.J_range[1])
 
 
+def readable(cases):
+    """The sticky records whose PV cycles and whose cycle the record samples
+    MIN_PERIOD_SAMPLES times or more (the rest "cannot tell": a shape of fewer samples is not
+    read)."""
+    return [c for c in cases if c.sticky and c.oscillates
+            and (c.detection.cycle.get("period_samples") or 0) >= MIN_PERIOD_SAMPLES]
+
+
 def targets(cases):
     """The issue's synthetic targets, measured: (detected share of cycling sticky records,
     called-sticky share of stiction-free ones, median |S error| / S and |J error| / J where
     the verdict is True and how often the truth lies in S_range and J_range, median seconds a
     record)."""
     cycling = [c for c in cases if c.sticky and c.oscillates]
-    # Of those, the ones whose cycle the record samples MIN_PERIOD_SAMPLES times or more (the
-    # rest "cannot tell": a shape of fewer samples is not read).
-    visible = [c for c in cycling
-               if (c.detection.cycle.get("period_samples") or 0) >= MIN_PERIOD_SAMPLES]
+    visible = readable(cases)
     free = [c for c in cases if not c.sticky]
     hits = [c for c in cases if c.sticky and c.detection.stiction is True
             and math.isfinite(c.detection.S)]

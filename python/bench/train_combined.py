@@ -20,6 +20,7 @@ L2-regularised logistic regression on standardised figures.
 Run: python python/bench/train_combined.py [RECORDS]
 """
 
+import itertools
 import math
 from pathlib import Path
 import sys
@@ -64,7 +65,7 @@ def examples(count, seed=TRAINING_SEED, samples=751):
     """(figures of MODEL_FEATURES, labels, the Hammerstein figures as dicts) of the records that
     reach the model: `count` loops, each first order as drawn and through a second lag."""
     rows, labels, statistics = [], [], []
-    for index, lagged in ((i, lagged) for lagged in (False, True) for i in range(count)):
+    for lagged, index in itertools.product((False, True), range(count)):
         kind, _, record = draw_case(seed, index, samples, external_period=training_period,
                                     lagged=lagged)
         found = detect(record.op, record.pv, time=record.time, quantify_friction=False)

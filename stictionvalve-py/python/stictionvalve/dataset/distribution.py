@@ -99,6 +99,15 @@ class Drive:
     noise: np.ndarray
 
 
+def simc(integrating, gain, time_constant, dead_time, tc):
+    """(kc, Ti) of the PI by SIMC (Skogestad, J. Process Control 13, 2003, 291-309) for a
+    first-order process (gain K, time constant and dead time in s) or an integrating one (gain
+    k'), with the closed-loop time constant tc."""
+    if integrating:
+        return 1.0 / (gain * (tc + dead_time)), 4.0 * (tc + dead_time)
+    return time_constant / (gain * (tc + dead_time)), min(time_constant, 4.0 * (tc + dead_time))
+
+
 def generator(seed, index):
     return np.random.default_rng(np.random.SeedSequence([seed, index]))
 
@@ -119,15 +128,12 @@ def draw(seed, index, samples):
     if integrating:
         gain = _log_uniform(rng, 0.005, 0.05)
         time_constant = math.nan
-        kc = 1.0 / (gain * (tc + dead_time * TS))
-        ti = 4.0 * (tc + dead_time * TS)
         pv0 = 50.0
     else:
         gain = _log_uniform(rng, 0.5, 3.0)
         time_constant = _log_uniform(rng, 5.0, 60.0)
-        kc = time_constant / (gain * (tc + dead_time * TS))
-        ti = min(time_constant, 4.0 * (tc + dead_time * TS))
         pv0 = gain * op0
+    kc, ti = simc(integrating, gain, time_constant, dead_time * TS, tc)
     sigma_load = _log_uniform(rng, 0.05, 5.0)
     load_time_constant = float(rng.uniform(10.0, 100.0))
     noise_sd = _log_uniform(rng, 0.01, 0.5)

@@ -47,10 +47,8 @@ ARTEFACT_FIELDS = ("every", "compression", "quantum", "cascade", "external", "ex
 class Settings:
     """What a sweep is: the same settings and seed give the same bytes. The plant artefacts
     (`plant.Artefacts`: every, compression, quantum, cascade, external and its shape, fault,
-    lag)
-    are off by
-    default; with any of them on, each loop is read as a historian would (`plant.plant_record`,
-    native engine only) and `samples` counts the samples kept."""
+    lag) are off by default; with any of them on, each loop is read as a historian would
+    (`plant.plant_record`, native engine only) and `samples` counts the samples kept."""
 
     loops: int
     seed: int

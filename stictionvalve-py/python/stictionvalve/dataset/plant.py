@@ -42,7 +42,7 @@ import numpy as np
 from scipy.signal import lfilter
 
 from .._native import simulate_loop
-from .distribution import TS, draw
+from .distribution import TS, draw, simc
 
 
 @dataclass(frozen=True)
@@ -180,15 +180,11 @@ def tuned_for_lag(spec, lag):
     if lag <= 0:
         return spec
     dead_time = spec.dead_time * TS
-    if spec.process == "integrating":
-        effective = dead_time + lag
-        tc = spec.tc * effective / dead_time
-        kc, ti = 1.0 / (spec.gain * (tc + effective)), 4.0 * (tc + effective)
-    else:
-        effective, time_constant = dead_time + lag / 2, spec.time_constant + lag / 2
-        tc = spec.tc * effective / dead_time
-        kc = time_constant / (spec.gain * (tc + effective))
-        ti = min(time_constant, 4.0 * (tc + effective))
+    integrating = spec.process == "integrating"
+    effective = dead_time + (lag if integrating else lag / 2)
+    time_constant = spec.time_constant + lag / 2  # nan behind an integrator, and unused
+    tc = spec.tc * effective / dead_time
+    kc, ti = simc(integrating, spec.gain, time_constant, effective, tc)
     return replace(spec, tc=tc, kc=kc, ti=ti)
 
 

@@ -26,6 +26,7 @@ import detect_benchmark  # noqa: E402
 import detect_example  # noqa: E402
 import dataset_report  # noqa: E402
 import fit_report  # noqa: E402
+import quantify_benchmark  # noqa: E402
 from isa import platforms, stem_force, suite  # noqa: E402
 from isa.simulate import FMU, FMU3, ROOT, after_events, run, run_me, sampled_inputs  # noqa: E402
 
@@ -371,7 +372,8 @@ def main():
     with stage("the labelled dataset (stictionvalve sweep)"):
         dataset = dataset_report.section(OUT, ROOT / "target" / "dataset" / "report-sweep")
     with stage("detect: the example record and the benchmark of detectors"):
-        detection = detect_example.section(OUT) + "\n\n" + detect_benchmark.section(OUT)
+        detection = "\n\n".join((detect_example.section(OUT), detect_benchmark.section(OUT),
+                                   quantify_benchmark.section(OUT)))
     with stage("the pages"):
         write_pages(table, time_pngs, phase_pngs, closed_loop.markdown(loop_rows), fmi3, fits,
                     dataset, detection)

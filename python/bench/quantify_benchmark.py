@@ -2,23 +2,47 @@
 (`detect_benchmark.draw_case` with every record sticky: S log-uniform 0.5-10 %, J / S 0.2-1,
 sampled every 1-60 s, one artefact each, half through a second lag since stop 36), scored
 where PV cycles and the verdict is True: the median relative error of S and J, overall, by
-valve model and by process, and how often the true S and J lie in `detect`'s S_range and
-J_range. The detector benchmark's own S and J
-figures rest on the 17-20 sticky records of its mix that cycle; this gives a few hundred.
-Development seeds (4040, 5050, 6060), not the benchmark's held-out 2026:
+valve model, by process and by the loop's order, and how often the true S and J lie in
+`detect`'s S_range and J_range. The detector benchmark's own S and J figures rest on the
+twenty-odd sticky records of its mix that are called sticky; this gives a few hundred.
+Development seeds 4040, 5050 and 6060 to choose anything; the report's section reads the
+benchmark's held-out seed (2026), measured, never tuned on:
 python python/bench/quantify_benchmark.py [RECORDS] [SEED]."""
 
+from dataclasses import dataclass
 import math
+from pathlib import Path
 import sys
 
 import numpy as np
-from detect_benchmark import against_truth, draw_case
+from detect_benchmark import BENCH_SEED, ORDERS, against_truth, draw_case
 from stictionvalve.detection import detect, oscillation
+
+# The report's sample: about one sticky draw in ten cycles and is called sticky.
+REPORT_RECORDS = 1000
+
+
+@dataclass(frozen=True)
+class Quantified:
+    """One sticky record called sticky: its valve and loop, and what `detect` found."""
+
+    model: str
+    process: str  # "fopdt" or "integrating"
+    order: str  # ORDERS
+    S: float  # noqa: N815 (the literature's names)
+    J: float  # noqa: N815
+    found_S: float  # noqa: N815
+    found_J: float  # noqa: N815
+    S_error: float  # noqa: N815 (relative, signed)
+    J_error: float  # noqa: N815
+    S_inside: bool  # noqa: N815 (the true S in S_range)
+    J_inside: bool  # noqa: N815
+    S_width: float  # noqa: N815 (S_range's high / low)
 
 
 def errors(count, seed, samples=751):
-    """[(model, process, relative S error, relative J error, true S in S_range, true J in
-    J_range, S_range's high / low)] of the records called sticky."""
+    """The Quantified of each of the first `count` sticky draws that cycles and is called
+    sticky."""
     rows = []
     for index in range(count):
         _, _, record = draw_case(seed, index, samples, kind="sticky")
@@ -27,8 +51,10 @@ def errors(count, seed, samples=751):
         found = detect(record.op, record.pv, time=record.time)
         if found.stiction is True and math.isfinite(found.S):
             spec = record.spec
-            rows.append((spec.model, spec.process, *against_truth(found, spec.S, spec.J),
-                         found.S_range[1] / found.S_range[0]))
+            order = ORDERS[1] if record.artefacts.lag > 0 else ORDERS[0]
+            rows.append(Quantified(spec.model, spec.process, order, spec.S, spec.J, found.S,
+                                   found.J, *against_truth(found, spec.S, spec.J),
+                                   found.S_range[1] / found.S_range[0]))
     return rows
 
 
@@ -36,18 +62,72 @@ def table(rows):
     lines = ["| records | n | S median abs | S median | J median abs | J median | S in range | "
              "J in range | S range high / low |", "|---|---|---|---|---|---|---|---|---|"]
     groups = [("all", rows)]
-    for key in sorted({r[0] for r in rows}) + ["fopdt", "integrating"]:
-        groups.append((key, [r for r in rows if key in r[:2]]))
+    for key in sorted({r.model for r in rows}) + ["fopdt", "integrating", *ORDERS]:
+        groups.append((key, [r for r in rows if key in (r.model, r.process, r.order)]))
     for name, part in groups:
         if not part:
             continue
-        s, j = np.array([r[2] for r in part]), np.array([r[3] for r in part])
-        inside_s, inside_j = np.mean([r[4] for r in part]), np.mean([r[5] for r in part])
-        width = np.median([r[6] for r in part])
+        s, j = np.array([r.S_error for r in part]), np.array([r.J_error for r in part])
+        inside_s = np.mean([r.S_inside for r in part])
+        inside_j = np.mean([r.J_inside for r in part])
+        width = np.median([r.S_width for r in part])
         lines.append(f"| {name} | {len(part)} | {np.median(abs(s)):.2f} | {np.median(s):+.2f} | "
                      f"{np.median(abs(j)):.2f} | {np.median(j):+.2f} | {inside_s:.0%} | "
                      f"{inside_j:.0%} | {width:.2f} |")
     return "\n".join(lines)
+
+
+def figure(rows, path):
+    """S and J found against the valve's own, log scales, the targets' bands shaded."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import FixedLocator, FormatStrFormatter, NullFormatter
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6))
+    for ax, name, band in ((axes[0], "S", 0.10), (axes[1], "J", 0.25)):
+        truth = np.array([getattr(r, name) for r in rows])
+        found = np.array([getattr(r, f"found_{name}") for r in rows])
+        low, high = 0.8 * truth.min(), 1.25 * truth.max()
+        line = np.geomspace(low, high, 50)
+        ax.fill_between(line, line * (1 - band), line * (1 + band), color="0.85")
+        ax.set_title(f"{name}: grey within {band:.0%} of the truth (the target for the median)",
+                     fontsize=9)
+        ax.plot(line, line, color="k", lw=0.8)
+        for process, colour in (("fopdt", "tab:blue"), ("integrating", "tab:orange")):
+            for order, marker in zip(ORDERS, ("o", "^")):
+                mine = [i for i, r in enumerate(rows) if r.process == process and r.order == order]
+                if mine:
+                    ax.scatter(truth[mine], np.maximum(found[mine], low), s=14, marker=marker,
+                               color=colour, alpha=0.7, label=f"{process}, {order} ({len(mine)})")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.set_major_locator(FixedLocator([0.2, 0.5, 1, 2, 5, 10]))
+            axis.set_major_formatter(FormatStrFormatter("%g"))
+            axis.set_minor_formatter(NullFormatter())
+        ax.set_xlim(low, high)
+        ax.set_ylim(low, high)
+        ax.set_xlabel(f"the valve's {name} (% of travel)")
+        ax.set_ylabel(f"{name} found by detect (% of travel; 0 drawn at the axis)")
+    axes[0].legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def section(out_dir, count=REPORT_RECORDS, seed=BENCH_SEED):
+    """The report's Markdown section; the figure into out_dir."""
+    rows = errors(count, seed)
+    figure(rows, Path(out_dir) / "quantify_scatter.png")
+    return "\n\n".join([
+        f"How close S and J come, on more records than the mix above holds: {count} sticky "
+        f"records of the same recipe (seed {seed}, held out), of which {len(rows)} cycle and "
+        "are called sticky (`python/bench/quantify_benchmark.py`). Median relative error of "
+        "S (target 0.10) and J (target 0.25), signed median, and how often the truth lies in "
+        "`S_range` and `J_range`:",
+        table(rows), "![S and J found against the truth](quantify_scatter.png)"])
 
 
 def main():

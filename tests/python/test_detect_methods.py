@@ -217,15 +217,15 @@ def test_the_prediction_fit_finds_an_armax_processs_dead_time_and_its_noise(monk
     assert fit.loss(mv) > 1.2 * 0.01
 
 
-def _refined(slip, noise=0.02):
-    """(S, J, S range, J range) that quantify.refine finds for a revised valve of S = 3 and
-    J = `slip` on a triangle OP of 8 % peak to peak through a first-order process."""
+def _refined(slip, noise=0.02, stick=3.0):
+    """(S, J, S range, J range) that quantify.refine finds for a revised valve of S = `stick`
+    and J = `slip` on a triangle OP of 8 % peak to peak through a first-order process."""
     rng = np.random.default_rng(11)
     op = 50 + 4 * (2 / math.pi) * np.arcsin(np.sin(2 * math.pi * T[:750] / 40))
     # A time constant of 4 samples, one of the fit's, and the process at rest at the start (MV
     # about 50 % from it), so the true valve fits all but the noise.
     # The revised valve as SPEC section 2 writes it (python/isa/reference.py, not the crate).
-    mv = np.array(reference.revised(op, (3.0 + slip) / 2, (3.0 - slip) / 2))
+    mv = np.array(reference.revised(op, (stick + slip) / 2, (stick - slip) / 2))
     pv = _first_order(mv - 50, pole=math.exp(-1 / 4))
     pv = pv + rng.normal(0, noise, op.size)
     # The S grid is 0.5-4 times the apparent stiction in 15 geometric steps (of 16 %): its
@@ -235,11 +235,30 @@ def _refined(slip, noise=0.02):
 
 def test_the_hammerstein_fit_finds_the_valve_that_made_the_record():
     stick, slip, stick_range, slip_range = _refined(1.5)
-    assert stick == pytest.approx(3.0, rel=1e-9)
-    assert slip == pytest.approx(1.5, rel=1e-9)  # J runs over 0-S in tenths of S
+    # On the grid's own point, the vertex of the parabola through it and its neighbours.
+    assert stick == pytest.approx(3.0, rel=0.01)
+    assert slip == pytest.approx(1.5, abs=0.05)  # J runs over 0-S in tenths of S (0.3)
     # Nearly noise-free, only the grid's own point and its half steps are near the best.
     assert stick_range[0] < 3.0 < stick_range[1] and stick_range[1] / stick_range[0] < 1.4
     assert slip_range[0] < 1.5 < slip_range[1] and slip_range[1] - slip_range[0] < 0.8
+
+
+def test_the_vertex_of_a_parabola_in_ln_l_is_found_between_grid_points():
+    def losses(at):  # ln L a parabola least at `at` grid steps from the middle point
+        return [math.exp(2.0 * (x - at) ** 2 + 1.0) for x in (-1, 0, 1)]
+
+    assert quantify.vertex(*losses(0.3)) == pytest.approx(0.3, rel=1e-9)
+    assert quantify.vertex(*losses(-0.45)) == pytest.approx(-0.45, rel=1e-9)
+    assert quantify.vertex(2.0, 2.0, 2.0) == 0.0  # flat: no bend to read
+    assert quantify.vertex(0.0, 0.0, 1.0) == 0.0  # a loss of 0 has no logarithm
+
+
+def test_a_valve_between_grid_points_is_found_nearer_than_the_grid_comes():
+    # S = 3.2 lies between the grid's 3.0 and 3.48, J = 1.65 between 1.5 and 1.8 (tenths of
+    # S = 3.0): the vertex comes nearer to S than either neighbour (0.09 off, on the grid 0.2).
+    stick, slip, stick_range, slip_range = _refined(1.65, stick=3.2)
+    assert abs(stick - 3.2) < min(3.2 - 3.0, 3.0 * 8 ** (1 / 14) - 3.2)
+    assert stick_range[0] < 3.2 < stick_range[1] and slip_range[0] < 1.65 < slip_range[1]
 
 
 def test_the_ranges_of_s_and_j_widen_with_the_noise():

@@ -23,14 +23,33 @@ error) on two development sets of sticky records called sticky
 (`python/bench/quantify_benchmark.py`, seeds 4040 and 5050, 187 and 185 records); up to S, 0.30
 and 0.17, S 0.11 on both (0.11 and 0.09 before).
 
+S and J are then each put at the vertex of a parabola in ln L through the least grid point
+and its two neighbours (`vertex`; S along the least loss over J at each S, J along the least
+point's S): the grid's steps, 16 % in S and a tenth of S in J, were part of the error. On the
+development records (`python/bench/quantify_benchmark.py`, seeds 4040, 5050 and 6060, 3000
+sticky draws each, half of them lagged: 291, 300 and 312 called sticky) S's median relative
+error went from 0.098, 0.112 and 0.093 to 0.089, 0.090 and 0.083, J's from 0.228, 0.198 and
+0.207 to 0.209, 0.179 and 0.206, at no cost; held out (seed 2026, 339 records, measured once
+before and once after, not tuned on) S from 0.11 to 0.09 and J from 0.23 to 0.22. Tried at
+stop 37 and not kept, on seeds 4040 and 5050: a grid twice as fine in S (29 points), J 0.194
+and 0.162 but S 0.099 and 0.100 at twice the time; a second pole in the process for a
+second-order loop's lag (time constants 0.5-16 samples, up to the first pole's), S 0.096 and
+0.113, J 0.213 and 0.198 at four times the time; the integrator beside the stable poles, J
+0.226 and 0.201; for integrating loops PV differenced (the load then enters as it does, at the
+input, not integrated), J 0.45 and 0.24 on them against 0.46 and 0.34, but `detect` is not
+told the process, and chosen by the explained share of PV it made seed 4040's J worse (0.235).
+UNSEEN_TRAVEL's best stays 1.5 with the vertex (1.25 and 1.75 no better on either seed).
+
 Measured on the detector benchmark's 22 sticky records called sticky of 600
 (`python/bench/detect_benchmark.py`, seed 2026, held out; half of them measured through a
-second lag since stop 36): S comes back with a median relative error of 0.17 and J of 0.26;
-on its 26 first-order ones before, 0.13 and 0.22. On its first 240 records, 13 called sticky: 0.15 and 0.23, and 0.12
-and 0.25 before a compressed signal's turns were put within its band (on 13 that differ by one
-record in and one out); 0.13 and 0.29 on the 14 of an earlier stop; on the 17 that the
-combined model trained on sine loads alone called sticky: 0.12 and 0.25, and 0.11 and 0.33
-with J up to 1.5 S). Before
+second lag since stop 36): S comes back with a median relative error of 0.13 and J of 0.28
+(0.17 and 0.26 before the vertex); on its 26 first-order ones before stop 36, 0.13 and 0.22.
+Twenty-odd records move a median by a few points: the report's section on 1000 sticky draws
+of the same seed reads a hundred. On its first 240 records, 13 called sticky: 0.15 and 0.23,
+and 0.12 and 0.25 before a compressed signal's turns were put within its band (on 13 that
+differ by one record in and one out); 0.13 and 0.29 on the 14 of an earlier stop; on the 17
+that the combined model trained on sine loads alone called sticky: 0.12 and 0.25, and 0.11 and
+0.33 with J up to 1.5 S). Before
 the correction for OP's unrecorded travel (`UNSEEN_TRAVEL`) S was 0.19 there; before the
 regressor was made causal J was 0.54 (with MV[k] in it, PV[k] was partly fitted by the
 controller's answer to it). Tried and worse here: fit_loop's prediction-error fit with its two
@@ -144,29 +163,53 @@ class ProcessFit:
         return (yy - float(explained(xy, xx, tiny).max())) / m
 
 
+def vertex(below, at, above):
+    """Where the parabola through three losses a grid step apart (the middle one least) is
+    least, in steps from the middle one: -0.5 to 0.5, read on ln L (the likelihood's scale);
+    0 when the three do not bend upwards or a loss is 0 (a record the grid fits exactly)."""
+    if not (below > 0 and at > 0 and above > 0):
+        return 0.0
+    low, mid, high = math.log(below), math.log(at), math.log(above)
+    bend = low - 2 * mid + high
+    return 0.5 * (low - high) / bend if bend > 0 else 0.0
+
+
 def refine(op, pv, s_apparent, process):
     """(S, J, S range, J range): the least loss on a grid of S over 0.5-4 times the apparent
-    stiction and of J over 0-S, and the span of the grid points whose loss is within
-    INTERVAL_LR of it (samples x ln(L / L_least)), widened by half a grid step each way."""
+    stiction and of J over 0-S, each then put at the vertex of a parabola through the least
+    and its neighbours (S along the least loss over J at each S, J along the least point's S),
+    and the span of the grid points whose loss is within INTERVAL_LR of it (samples x ln(L /
+    L_least)), widened by half a grid step each way."""
     processes = ProcessFit(pv, process)
     op = np.ascontiguousarray(op, dtype=float)
     stick_grid = s_apparent * np.geomspace(0.5, 4.0, S_POINTS)
-    points = []
-    for s in stick_grid:
-        for j in np.linspace(0.0, s, J_POINTS):
+    slip_shares = np.linspace(0.0, 1.0, J_POINTS)
+    losses = np.empty((S_POINTS, J_POINTS))
+    for i, s in enumerate(stick_grid):
+        for k, j in enumerate(s * slip_shares):
             mv, _ = _simulate(op, (s + j) / 2, (s - j) / 2, "revised", 1.0)
-            points.append((processes.loss(mv), float(s), float(j)))
-    least, stick, slip = min(points)
-    # The best point is always near itself; a loss of 0 (a record the grid fits exactly) has
-    # no ratio, and only that point.
-    near = ([(s, j) for loss, s, j in points
-             if processes.samples * math.log(loss / least) <= INTERVAL_LR]
-            if least > 0 else [(stick, slip)])
-    sticks, slips = [s for s, _ in near], [j for _, j in near]
-    half_step = math.sqrt(stick_grid[1] / stick_grid[0])  # of the geometric S grid
-    half_j_step = max(sticks) / (J_POINTS - 1) / 2
-    return (stick, slip, (min(sticks) / half_step, max(sticks) * half_step),
-            (max(min(slips) - half_j_step, 0.0), max(slips) + half_j_step))
+            losses[i, k] = processes.loss(mv)
+    i, k = np.unravel_index(int(np.argmin(losses)), losses.shape)
+    least = float(losses[i, k])
+    stick_step = float(stick_grid[1] / stick_grid[0])  # of the geometric S grid
+    profile = losses.min(axis=1)
+    stick = float(stick_grid[i])
+    slip = stick * float(slip_shares[k])
+    if 0 < i < S_POINTS - 1:
+        stick *= stick_step ** vertex(*profile[i - 1:i + 2])
+    if 0 < k < J_POINTS - 1:
+        slip += float(stick_grid[i] * slip_shares[1]) * vertex(*losses[i, k - 1:k + 2])
+    slip = min(slip, stick)  # J stops at S (see the module's docstring)
+    # The best point is always near itself; a loss of 0 has no ratio: only the points as good.
+    near = (processes.samples * np.log(np.maximum(losses, 1e-300) / least) <= INTERVAL_LR
+            if least > 0 else losses <= least)
+    rows, columns = np.nonzero(near)
+    sticks = stick_grid[rows]
+    slips = sticks * slip_shares[columns]
+    half_step = math.sqrt(stick_step)
+    half_j_step = float(sticks.max()) / (J_POINTS - 1) / 2
+    return (stick, slip, (float(sticks.min()) / half_step, float(sticks.max()) * half_step),
+            (max(float(slips.min()) - half_j_step, 0.0), float(slips.max()) + half_j_step))
 
 
 def friction(op, pv, process, period):

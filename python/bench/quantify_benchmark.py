@@ -1,10 +1,10 @@
 """How close S and J come: `detect` on sticky records only, the detector benchmark's recipe
 (`detect_benchmark.draw_case` with every record sticky: S log-uniform 0.5-10 %, J / S 0.2-1,
 sampled every 1-60 s, one artefact each, half through a second lag since stop 36), scored
-where PV cycles and the verdict is True: the median relative error of S and J, overall, by
-valve model, by process and by the loop's order, and how often the true S and J lie in
-`detect`'s S_range and J_range. The detector benchmark's own S and J figures rest on the
-twenty-odd sticky records of its mix that are called sticky; this gives a few hundred.
+where PV cycles: how many `detect` calls sticky, and where it does, the median relative error
+of S and J, overall, by valve model, by process and by the loop's order, and how often the
+true S and J lie in `detect`'s S_range and J_range. The detector benchmark's own figures rest
+on the thirty-odd sticky records of its mix that cycle; this gives a few hundred.
 Development seeds 4040, 5050 and 6060 to choose anything; the report's section reads the
 benchmark's held-out seed (2026), measured, never tuned on:
 python python/bench/quantify_benchmark.py [RECORDS] [SEED]."""
@@ -16,7 +16,7 @@ import sys
 
 import numpy as np
 from detect_benchmark import BENCH_SEED, ORDERS, against_truth, draw_case
-from stictionvalve.detection import detect, oscillation
+from stictionvalve.detection import MIN_PERIOD_SAMPLES, detect, oscillation
 
 # The report's sample: about one sticky draw in ten cycles and is called sticky.
 REPORT_RECORDS = 1000
@@ -40,22 +40,50 @@ class Quantified:
     S_width: float  # noqa: N815 (S_range's high / low)
 
 
-def errors(count, seed, samples=751):
-    """The Quantified of each of the first `count` sticky draws that cycles and is called
-    sticky."""
-    rows = []
+@dataclass(frozen=True)
+class Study:
+    """The sticky draws of one seed: the Quantified of those called sticky, and how many cycle,
+    how many of those with a cycle of MIN_PERIOD_SAMPLES or more (`detect_benchmark.readable`),
+    and how many of each `detect` calls sticky (the detection target's share, on many more
+    sticky records than the benchmark's mix holds)."""
+
+    rows: list
+    cycling: int
+    readable: int
+    called_cycling: int
+    called_readable: int
+
+
+def study(count, seed, samples=751):
+    """The Study of the first `count` sticky draws of `seed`."""
+    rows, cycling, readable, called_cycling, called_readable = [], 0, 0, 0, 0
     for index in range(count):
         _, _, record = draw_case(seed, index, samples, kind="sticky")
         if not oscillation.find(record.pv_true).oscillates:
             continue
         found = detect(record.op, record.pv, time=record.time)
-        if found.stiction is True and math.isfinite(found.S):
+        legible = (found.cycle.get("period_samples") or 0) >= MIN_PERIOD_SAMPLES
+        called = found.stiction is True
+        cycling += 1
+        readable += legible
+        called_cycling += called
+        called_readable += called and legible
+        if called and math.isfinite(found.S):
             spec = record.spec
             order = ORDERS[1] if record.artefacts.lag > 0 else ORDERS[0]
             rows.append(Quantified(spec.model, spec.process, order, spec.S, spec.J, found.S,
                                    found.J, *against_truth(found, spec.S, spec.J),
                                    found.S_range[1] / found.S_range[0]))
-    return rows
+    return Study(rows, cycling, readable, called_cycling, called_readable)
+
+
+def found_share(result):
+    """A sentence: how many of the study's cycling sticky records `detect` calls sticky."""
+    return (f"{result.cycling} cycle, {result.readable} of them with a cycle of "
+            f"{MIN_PERIOD_SAMPLES} samples or more; `detect` calls "
+            f"{result.called_readable / max(result.readable, 1):.0%} of those sticky "
+            f"({result.called_readable}) and {result.called_cycling / max(result.cycling, 1):.0%}"
+            " of all that cycle (target 95 %)")
 
 
 def table(rows):
@@ -119,22 +147,24 @@ def figure(rows, path):
 
 def section(out_dir, count=REPORT_RECORDS, seed=BENCH_SEED):
     """The report's Markdown section; the figure into out_dir."""
-    rows = errors(count, seed)
-    figure(rows, Path(out_dir) / "quantify_scatter.png")
+    result = study(count, seed)
+    figure(result.rows, Path(out_dir) / "quantify_scatter.png")
     return "\n\n".join([
         f"How close S and J come, on more records than the mix above holds: {count} sticky "
-        f"records of the same recipe (seed {seed}, held out), of which {len(rows)} cycle and "
-        "are called sticky (`python/bench/quantify_benchmark.py`). Median relative error of "
-        "S (target 0.10) and J (target 0.25), signed median, and how often the truth lies in "
-        "`S_range` and `J_range`:",
-        table(rows), "![S and J found against the truth](quantify_scatter.png)"])
+        f"records of the same recipe (seed {seed}, held out; "
+        f"`python/bench/quantify_benchmark.py`): {found_share(result)}. Where the verdict is "
+        f"True ({len(result.rows)} records), the median relative error of S (target 0.10) "
+        "and J (target 0.25), the signed median, and how often the truth lies in `S_range` "
+        "and `J_range`:",
+        table(result.rows), "![S and J found against the truth](quantify_scatter.png)"])
 
 
 def main():
     count = int(sys.argv[1]) if len(sys.argv) > 1 else 2000
     seed = int(sys.argv[2]) if len(sys.argv) > 2 else 4040
-    print(f"seed {seed}, {count} sticky records drawn")
-    print(table(errors(count, seed)))
+    result = study(count, seed)
+    print(f"seed {seed}, {count} sticky records drawn: {found_share(result)}")
+    print(table(result.rows))
 
 
 if __name__ == "__main__":

@@ -247,12 +247,15 @@ def against_truth(detection, stick, slip):
             detection.J_range[0] <= slip <= detection.J_range[1])
 
 
+def legible(detection):
+    """Whether the record samples the detection's cycle MIN_PERIOD_SAMPLES times or more (the
+    rest "cannot tell": a shape of fewer samples is not read)."""
+    return (detection.cycle.get("period_samples") or 0) >= MIN_PERIOD_SAMPLES
+
+
 def readable(cases):
-    """The sticky records whose PV cycles and whose cycle the record samples
-    MIN_PERIOD_SAMPLES times or more (the rest "cannot tell": a shape of fewer samples is not
-    read)."""
-    return [c for c in cases if c.sticky and c.oscillates
-            and (c.detection.cycle.get("period_samples") or 0) >= MIN_PERIOD_SAMPLES]
+    """The sticky records whose PV cycles and whose cycle is `legible`."""
+    return [c for c in cases if c.sticky and c.oscillates and legible(c.detection)]
 
 
 def targets(cases):

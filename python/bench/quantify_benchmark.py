@@ -15,10 +15,11 @@ from pathlib import Path
 import sys
 
 import numpy as np
-from detect_benchmark import BENCH_SEED, ORDERS, against_truth, draw_case
+from detect_benchmark import BENCH_SEED, ORDERS, against_truth, draw_case, legible
 from stictionvalve.detection import MIN_PERIOD_SAMPLES, detect, oscillation
 
-# The report's sample: about one sticky draw in ten cycles and is called sticky.
+# The report's sample: about one sticky draw in six cycles and one in nine is called sticky
+# (3000 held-out draws: 548 and 339), so a thousand give about a hundred.
 REPORT_RECORDS = 1000
 
 
@@ -43,7 +44,7 @@ class Quantified:
 @dataclass(frozen=True)
 class Study:
     """The sticky draws of one seed: the Quantified of those called sticky, and how many cycle,
-    how many of those with a cycle of MIN_PERIOD_SAMPLES or more (`detect_benchmark.readable`),
+    how many of those with a cycle of MIN_PERIOD_SAMPLES or more (`detect_benchmark.legible`),
     and how many of each `detect` calls sticky (the detection target's share, on many more
     sticky records than the benchmark's mix holds)."""
 
@@ -62,12 +63,11 @@ def study(count, seed, samples=751):
         if not oscillation.find(record.pv_true).oscillates:
             continue
         found = detect(record.op, record.pv, time=record.time)
-        legible = (found.cycle.get("period_samples") or 0) >= MIN_PERIOD_SAMPLES
-        called = found.stiction is True
+        called, read = found.stiction is True, legible(found)
         cycling += 1
-        readable += legible
+        readable += read
         called_cycling += called
-        called_readable += called and legible
+        called_readable += called and read
         if called and math.isfinite(found.S):
             spec = record.spec
             order = ORDERS[1] if record.artefacts.lag > 0 else ORDERS[0]

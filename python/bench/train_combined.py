@@ -30,10 +30,9 @@ from scipy.optimize import minimize
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from detect_benchmark import draw_case  # noqa: E402
+from detect_benchmark import draw_case, legible  # noqa: E402
 from stictionvalve.dataset.plant import EXTERNAL_PERIOD_SAMPLES  # noqa: E402
-from stictionvalve.detection import (MIN_PERIOD_SAMPLES, combine, detect, features,  # noqa: E402
-                                     oscillation)
+from stictionvalve.detection import combine, detect, features, oscillation  # noqa: E402
 
 TRAINING_SEED = 7001
 # The figures the model reads. The oscillation test's regularity and correlation are left out:
@@ -71,8 +70,7 @@ def examples(count, seed=TRAINING_SEED, samples=751):
         found = detect(record.op, record.pv, time=record.time, quantify_friction=False)
         # The model decides only on records that pass the oscillation test (the verdict's
         # gate), so it learns on those alone.
-        if (not found.figures or not found.cycle["oscillates"]
-                or found.cycle["period_samples"] < MIN_PERIOD_SAMPLES):
+        if not (found.figures and found.cycle["oscillates"] and legible(found)):
             continue
         if record.sticky and not oscillation.find(record.pv_true).oscillates:
             continue

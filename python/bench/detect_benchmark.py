@@ -73,6 +73,7 @@ class Case:
     shape: str = ""  # the outside load's wave, for the external kind
     external_period: str = ""  # the outside load's period in samples, as a band
     order: str = ORDERS[0]  # or "second lag": PV measured through `measurement_lag`
+    model: str = ""  # the valve's model ("" where it has no stiction)
 
 
 def outside_period(rng):
@@ -138,25 +139,32 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period, l
     return kind, artefact, record
 
 
-def study(count=BENCH_RECORDS, seed=BENCH_SEED, samples=751, lagged=None):
-    """The benchmark's Cases; `lagged` as `draw_case` takes it."""
+def study(count=BENCH_RECORDS, seed=BENCH_SEED, samples=751, lagged=None, kind=None,
+          cycling_only=False, with_sp=True):
+    """The benchmark's Cases of records 0 to `count` - 1 of `seed`; `lagged` and `kind` as
+    `draw_case` takes them. `cycling_only`: only the records whose PV cycles, `detect` run on
+    no other (the quantifier benchmark's sticky draws, most of which do not cycle);
+    `with_sp`: `detect` is given the set point, as a user gives it where it moves."""
     cases = []
     for index in range(count):
-        kind, artefact, record = draw_case(seed, index, samples, lagged=lagged)
+        drawn, artefact, record = draw_case(seed, index, samples, kind=kind, lagged=lagged)
         oscillates = oscillation.find(record.pv_true).oscillates
+        if cycling_only and not oscillates:
+            continue
         started = time.perf_counter()
-        # The set point as a user gives it: it is said where it moves, and PV is read.
-        found = detect(record.op, record.pv, time=record.time, sp=record.sp)
+        found = detect(record.op, record.pv, time=record.time,
+                       sp=record.sp if with_sp else None)
         seconds = time.perf_counter() - started
         spec = record.spec
-        shape = record.artefacts.external_shape if kind == "external" else ""
+        shape = record.artefacts.external_shape if drawn == "external" else ""
         period = ""
-        if kind == "external":
+        if drawn == "external":
             short = record.artefacts.external[1] / record.ts < SHORT_PERIOD
             period = PERIOD_BANDS[0] if short else PERIOD_BANDS[1]
-        cases.append(Case(index, kind, artefact, spec.process, record.sticky, oscillates,
+        cases.append(Case(index, drawn, artefact, spec.process, record.sticky, oscillates,
                           spec.J / spec.sigma_load, spec.S, spec.J, record.ts, found, seconds,
-                          shape, period, ORDERS[1] if record.artefacts.lag > 0 else ORDERS[0]))
+                          shape, period, ORDERS[1] if record.artefacts.lag > 0 else ORDERS[0],
+                          spec.model if record.sticky else ""))
     return cases
 
 

@@ -15,8 +15,9 @@ from pathlib import Path
 import sys
 
 import numpy as np
-from detect_benchmark import BENCH_SEED, ORDERS, against_truth, draw_case, legible
-from stictionvalve.detection import MIN_PERIOD_SAMPLES, detect, oscillation
+import detect_benchmark
+from detect_benchmark import BENCH_SEED, ORDERS, against_truth, legible, readable
+from stictionvalve.detection import MIN_PERIOD_SAMPLES
 
 # The report's sample: about one sticky draw in six cycles and one in nine is called sticky
 # (3000 held-out draws: 548 and 339), so a thousand give about a hundred.
@@ -56,25 +57,17 @@ class Study:
 
 
 def study(count, seed, samples=751):
-    """The Study of the first `count` sticky draws of `seed`."""
-    rows, cycling, readable, called_cycling, called_readable = [], 0, 0, 0, 0
-    for index in range(count):
-        _, _, record = draw_case(seed, index, samples, kind="sticky")
-        if not oscillation.find(record.pv_true).oscillates:
-            continue
-        found = detect(record.op, record.pv, time=record.time)
-        called, read = found.stiction is True, legible(found)
-        cycling += 1
-        readable += read
-        called_cycling += called
-        called_readable += called and read
-        if called and math.isfinite(found.S):
-            spec = record.spec
-            order = ORDERS[1] if record.artefacts.lag > 0 else ORDERS[0]
-            rows.append(Quantified(spec.model, spec.process, order, spec.S, spec.J, found.S,
-                                   found.J, *against_truth(found, spec.S, spec.J),
-                                   found.S_range[1] / found.S_range[0]))
-    return Study(rows, cycling, readable, called_cycling, called_readable)
+    """The Study of the first `count` sticky draws of `seed`: `detect` where PV cycles, without
+    the set point."""
+    cases = detect_benchmark.study(count, seed, samples, kind="sticky", cycling_only=True,
+                                   with_sp=False)
+    called = [c for c in cases if c.detection.stiction is True]
+    rows = [Quantified(c.model, c.process, c.order, c.S, c.J, c.detection.S, c.detection.J,
+                       *against_truth(c.detection, c.S, c.J),
+                       c.detection.S_range[1] / c.detection.S_range[0])
+            for c in called if math.isfinite(c.detection.S)]
+    return Study(rows, len(cases), len(readable(cases)), len(called),
+                 sum(1 for c in called if legible(c.detection)))
 
 
 def found_share(result):

@@ -102,7 +102,8 @@ def main():
     accuracy = float(np.mean(predicted == (y == 1)))
     weights = {name: (float(means[i]), float(spreads[i]), float(theta[i + 1]))
                for i, name in enumerate(MODEL_FEATURES)}
-    lines = ['"""The combined verdict\'s logistic model, written by python/bench/train_combined.py',
+    lines = ['"""The combined verdict\'s logistic model, written by '
+             'python/bench/train_combined.py',
              f"from {2 * count} synthetic plant records (seed {TRAINING_SEED}: {count} loops,",
              f"each first order and through a second lag): {len(y)} with a",
              f"cycle, {int(y.sum())} sticky; accuracy on them {accuracy:.3f}. Do not edit: train",

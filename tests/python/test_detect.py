@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 from stictionvalve import detect
-from stictionvalve.detection import UnusableRecord
+from stictionvalve.detection import UnusableRecord, combine, hammerstein, quantify
 from stictionvalve.detection.features import noise_share
 from stictionvalve.detection.record import (interpolate_held, quantum_of, repeated_share,
                                             spikes, stored_band)
@@ -130,23 +130,41 @@ def level_loop(fs, fd, kc=2.0, ti=60.0, load_sd=0.1, seed=0, samples=2500):
     return np.array(ops[500:]), np.array(pvs[500:])
 
 
-# A sticky valve: the load through the integrator is a random walk in PV; simulated from OP,
-# PV is explained as well through a slow stable pole (the controller's inverse) as through the
-# valve, and the loop was missed; predicted one step ahead, the valve is seen. A linear valve
-# under a faster integral action: a PI controller on an integrator cycles with no valve at
-# fault, and nothing between OP and PV is nonlinear.
-@pytest.mark.parametrize("fs, fd, ti, valve_predicted", [(3.0, 1.5, 60.0, True),
-                                                         (0.0, 0.0, 20.0, False)],
+# A sticky valve: simulated from OP with the process gain of the sign the controller shows, PV
+# is explained through the valve and the integrator far better than through a linear valve
+# (with the sign left free, the controller read backwards, a slow stable pole of the other
+# sign, explained PV as well as the valve did, and the loop was missed); predicted one step
+# ahead, the valve is seen too. A linear valve under a faster integral action: a PI controller
+# on an integrator cycles with no valve at fault, and nothing between OP and PV is nonlinear
+# (simulated, the integrated load lets a dead band fit it a little better: 59, against 60).
+@pytest.mark.parametrize("fs, fd, ti, sticky", [(3.0, 1.5, 60.0, True), (0.0, 0.0, 20.0, False)],
                          ids=["sticky valve", "linear valve"])
-def test_a_level_loop_under_load_is_called_sticky_for_its_valve_alone(fs, fd, ti,
-                                                                       valve_predicted):
+def test_a_level_loop_under_load_is_called_sticky_for_its_valve_alone(fs, fd, ti, sticky):
     op, pv = level_loop(fs=fs, fd=fd, ti=ti)
     found = detect(op, pv, ts=1.0, process="integrating", quantify_friction=False)
     assert found.cycle["oscillates"]
-    assert _method(found, "hammerstein").verdict is False, _method(found, "hammerstein")
+    assert _method(found, "hammerstein").verdict is sticky, _method(found, "hammerstein")
     prediction = _method(found, "hammerstein_prediction")
-    assert prediction.verdict is valve_predicted, prediction
-    assert found.stiction is valve_predicted, (found.reason, found.methods)
+    assert prediction.verdict is sticky, prediction
+    assert found.stiction is sticky, (found.reason, found.methods)
+
+
+def test_the_simulated_test_reads_a_negative_gain_as_a_positive_one_and_needs_its_sign():
+    op, pv = level_loop(fs=3.0, fd=1.5)
+    found = detect(op, pv, ts=1.0, quantify_friction=False)
+    window_op, y = found.signals["op"], found.signals["y"]
+    statistic = hammerstein.simulated_against_linear(window_op, y)
+    assert statistic > 10 * combine.HAMMERSTEIN_LR
+    # PV upside down: a process of negative gain, the controller acting the other way round.
+    assert hammerstein.simulated_against_linear(window_op, -y) == pytest.approx(statistic)
+    assert detect(op, -pv, ts=1.0, quantify_friction=False).stiction is True
+    # Told the wrong sign, or left free, the fit sees no valve: the controller read backwards
+    # explains PV from OP as well as the valve does.
+    assert hammerstein.simulated_against_linear(window_op, y, gain_sign=-1.0) < \
+        combine.HAMMERSTEIN_LR
+    free = quantify.ProcessFit(y, None)
+    assert free.loss(np.ascontiguousarray(window_op)) <= \
+        quantify.ProcessFit(y, None, 1.0).loss(np.ascontiguousarray(window_op))
 
 
 def test_a_cycle_of_fewer_than_four_samples_cannot_tell():

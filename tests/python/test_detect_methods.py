@@ -149,12 +149,17 @@ def _dead_band(op, band):
     return np.array(out)
 
 
-@pytest.mark.parametrize("statistic, threshold", [
-    ("simulated_against_linear", combine.HAMMERSTEIN_LR),
-    ("predicted_against_linear", combine.PREDICTION_LR)])
+# OP here is no controller's (an open loop), so the simulation is given the process gain's
+# sign, which a closed loop's record shows (`quantify.held_gain_sign`).
+@pytest.mark.parametrize("statistic, threshold, known", [
+    ("simulated_against_linear", combine.HAMMERSTEIN_LR, {"gain_sign": 1.0}),
+    ("predicted_against_linear", combine.PREDICTION_LR, {})])
 def test_the_hammerstein_test_sees_a_valve_between_op_and_pv_and_none_without_one(statistic,
-                                                                                  threshold):
-    against_linear = getattr(hammerstein, statistic)
+                                                                                  threshold,
+                                                                                  known):
+    def against_linear(op, pv):
+        return getattr(hammerstein, statistic)(op, pv, **known)
+
     rng = np.random.default_rng(3)
     # A triangle OP of 8 % peak to peak, 40 samples a cycle, plus noise.
     op = 50 + 4 * (2 / math.pi) * np.arcsin(np.sin(2 * math.pi * T[:750] / 40))
@@ -200,6 +205,38 @@ def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():
     assert fit.loss(mv) == pytest.approx(best, rel=1e-9)
 
 
+@pytest.mark.parametrize("gain_sign", [1.0, -1.0])
+def test_the_process_fit_holds_the_gain_to_the_sign_it_is_given(gain_sign):
+    rng = np.random.default_rng(9)
+    mv = np.cumsum(rng.normal(0, 1, 400))
+    # PV falls as MV rises: a negative gain, two samples' dead time.
+    pv = -np.convolve(mv, [0.0, 0.0, 0.5, 0.3, 0.2])[:400] + rng.normal(0, 0.5, 400)
+    free = quantify.ProcessFit(pv, None).loss(mv)
+    held = quantify.ProcessFit(pv, None, gain_sign)
+    skip, n = held.max_delay + 2, len(mv)
+    best = float(np.var(pv[skip:]))  # no candidate of the sign: the constant alone
+    for pole in held.poles:
+        x, state = [], 0.0
+        for value in mv - (mv[0] if pole < 1 else np.mean(mv)):
+            state = pole * state + value
+            x.append(state)
+        x = np.array(x)
+        for d in range(held.max_delay + 1):
+            for f in quantify.DELAY_FRACTIONS:
+                row = (1 - f) * x[skip - 1 - d:n - 1 - d] + f * x[skip - 2 - d:n - 2 - d]
+                design = np.column_stack((row, np.ones_like(row)))
+                coefficients, *_ = np.linalg.lstsq(design, pv[skip:], rcond=None)
+                if gain_sign * coefficients[0] <= 0:
+                    continue  # a gain of the other sign explains nothing
+                residual = pv[skip:] - design @ coefficients
+                best = min(best, float(residual @ residual) / len(residual))
+    assert held.loss(mv) == pytest.approx(best, rel=1e-9)
+    if gain_sign < 0:  # the record's own sign: as good as the free fit
+        assert held.loss(mv) == pytest.approx(free, rel=1e-9)
+    else:  # the wrong sign fits far worse than the process did
+        assert held.loss(mv) > 5 * free
+
+
 def test_the_prediction_fit_finds_an_armax_processs_dead_time_and_its_noise(monkeypatch):
     # PV[k] = 1.5 PV[k-1] - 0.7 PV[k-2] + 0.5 MV[k-3] + e[k] + 0.8 e[k-1], e white of
     # variance 0.01, written out sample by sample: the best predictor's error is e itself.
@@ -230,7 +267,8 @@ def _refined(slip, noise=0.02, stick=3.0):
     pv = pv + rng.normal(0, noise, op.size)
     # The S grid is 0.5-4 times the apparent stiction in 15 geometric steps (of 16 %): its
     # eighth point is 3.0 here.
-    return quantify.refine(op, pv, 3.0 / (0.5 * 8 ** 0.5), "fopdt")
+    # OP is no controller's here (an open loop): the process gain's sign is given.
+    return quantify.refine(op, pv, 3.0 / (0.5 * 8 ** 0.5), "fopdt", gain_sign=1.0)
 
 
 def test_the_hammerstein_fit_finds_the_valve_that_made_the_record():

@@ -180,11 +180,17 @@ def controller_gain_sign(op, pv):
     answers past PV. Measured: right on 90 of 90 plain-Python loops (self-regulating,
     integrating, with and without measurement noise) and 59 of 60 of the sweep's loops (the
     other: a correlation of 0.03)."""
+    return -1.0 if feedback_correlation(op, pv) > 0 else 1.0
+
+
+def feedback_correlation(op, pv):
+    """The correlation of OP's and PV's moves from one sample to the next: negative where the
+    controller moves OP against PV (a positive process gain), positive where with it, 0 where
+    either never moves."""
     d_op, d_pv = np.diff(op), np.diff(pv)
     moving = np.std(d_op) * np.std(d_pv)
-    correlation = float(np.mean((d_op - d_op.mean()) * (d_pv - d_pv.mean()))) / moving \
+    return float(np.mean((d_op - d_op.mean()) * (d_pv - d_pv.mean()))) / moving \
         if moving > 0 else 0.0
-    return -1.0 if correlation > 0 else 1.0
 
 
 def fit_loop(op, pv, ts, model="revised", max_delay_seconds=None, grid=25, zooms=5, *,

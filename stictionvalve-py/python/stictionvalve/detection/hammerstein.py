@@ -7,11 +7,11 @@ answer to OP (`simulate`) on a grid of S and J. The statistic is samples x ln(L_
 L_valve), a likelihood ratio, chi-squared with two degrees of freedom (S and J) when the valve
 is linear. It is read with two fits of the process, each blind where the other sees:
 - `simulated_against_linear`: PV as a simulation from MV (output error, `quantify.ProcessFit`,
-  the quantifier's fit), a stable first-order or integrating process with dead time.
-  Measurement noise stays out of the regressors. But through an integrator the load
-  accumulates: in a level loop under load PV was fitted as well from OP through a slow stable
-  pole (the controller's inverse) as through the integrator and the true valve, and the test
-  missed the valve.
+  the quantifier's fit), a stable first-order or integrating process with dead time, its gain
+  of the sign the controller's action shows (`quantify.held_gain_sign`). Measurement noise
+  stays out of the regressors. With the gain free, a level loop's PV under load was fitted as
+  well from OP through a slow stable pole of the other sign (the controller read backwards)
+  as through the integrator and the true valve, and the test missed the valve.
 - `predicted_against_linear`: PV one step ahead (`PredictionFit`), an ARMAX process
   A(q) PV[k] = b MV[k-1-d] + c + C(q) e[k], A and C of second order, fitted by extended least
   squares (a pseudo-linear regression: Ljung, System Identification, 2nd ed., 1999). It reads
@@ -27,7 +27,10 @@ seeds 4040, 3033 and 5050 (98 and 256): the simulation alone found 125 and let 2
 stiction-free ones, against the simulation's 32 and 4. Without the noise model (ARX), white
 measurement noise on PV biased the predictor, and a dead band's smoothing of OP fitted a
 linear record better (the statistic was 41 on the unit test's linear first-order process; 2
-with it).
+with it). Those figures are from before the simulation held the gain's sign; since (either
+test at 60, `combine`), 282 of the training's 360 sticky cycles found and 51 of its 923
+stiction-free ones, against 278 and 58 with the gain free; on the development seeds' sticky
+draws (4040 and 5050) 608 of 765 cycles against 591, integrating ones 159 of 215 against 132.
 """
 
 import math
@@ -35,7 +38,7 @@ import math
 import numpy as np
 
 from .._native import simulate as _simulate
-from .quantify import ProcessFit, explained, longest_delay
+from .quantify import ProcessFit, explained, held_gain_sign, longest_delay
 
 REFERENCE = ("Srinivasan, Rengaswamy, Narasimhan, Miller, Ind. Eng. Chem. Res. 44 (2005) "
              "6719-6728")
@@ -132,10 +135,15 @@ def _against_linear(op, fit):
     return fit.samples * math.log(linear / valve)
 
 
-def simulated_against_linear(op, pv):
+def simulated_against_linear(op, pv, gain_sign=None):
     """The statistic with PV simulated from MV (`quantify.ProcessFit` over stable poles and the
-    integrator: the process type is not assumed)."""
-    return _against_linear(op, ProcessFit(pv, None))
+    integrator: the process type is not assumed), the gain held to `gain_sign` (+1 or -1) or,
+    None, to the sign the controller's own action shows in the record (`quantify.
+    held_gain_sign`): of the other sign, the linear valve's fit is the controller read
+    backwards."""
+    if gain_sign is None:
+        gain_sign = held_gain_sign(op, pv)
+    return _against_linear(op, ProcessFit(pv, None, gain_sign))
 
 
 def predicted_against_linear(op, pv):

@@ -75,6 +75,7 @@ import numpy as np
 from scipy.signal import lfilter
 
 from .._native import simulate as _simulate
+from ..loop import controller_gain_sign, feedback_correlation
 from . import bicoherence, oscillation
 
 TIME_CONSTANTS = (0.5, 1, 2, 4, 8, 16, 32, 64)  # in samples
@@ -98,6 +99,25 @@ UNSEEN_TRAVEL = 1.5
 INTERVAL_LR = 400.0
 
 
+# How clearly the controller's action must show the gain's sign (`feedback_correlation`) for a
+# fit to hold the gain to it (`held_gain_sign`). In a closed loop it shows clearly: on 2318
+# cycling records of the training and development seeds (7001, 4040, 5050; every gain
+# positive) it was under -0.086 on 99 %, and of the sign on 2312; of the 6 read wrong, 5 were
+# within 0.035 of 0 (4 compressed records, whose noise the straight lines hide), 1 a
+# cascade's under an outside load (0.37). A wrong sign does harm: the dead band that delays MV
+# by half a cycle then fits a linear loop's PV, and the Hammerstein test reads a valve.
+CLEAR_FEEDBACK = 0.05
+
+
+def held_gain_sign(op, pv):
+    """The process gain's sign as the controller's action shows it (`loop.
+    controller_gain_sign`), or None (the gain left free) where it shows it less clearly than
+    CLEAR_FEEDBACK."""
+    if abs(feedback_correlation(op, pv)) < CLEAR_FEEDBACK:
+        return None
+    return controller_gain_sign(op, pv)
+
+
 def longest_delay(samples):
     """The longest dead time a fit of `samples` tries, in samples."""
     return max(1, min(MAX_DELAY, samples // 20))
@@ -119,13 +139,23 @@ def _regressor(mv, pole):
 
 class ProcessFit:
     """The best process for each MV over poles and dead times: `loss(mv)`. `process` None
-    tries the stable poles and the integrator both."""
+    tries the stable poles and the integrator both; `gain_sign` (+1 or -1) holds the process
+    gain to that sign (a fit of the other sign explains nothing), None leaves it free.
 
-    def __init__(self, pv, process):
+    Why the sign matters: PV follows from OP in a closed loop two ways, through the process
+    and back through the controller, OP = -Kc (PV + sum(PV) / Ti). Read backwards, the
+    controller is a linear "process" from OP to PV of the opposite sign, and in a slow cycle
+    it explains PV well: on the development seeds' sticky level loops (seed 4040, cycles of
+    over 100 samples) a linear valve through a stable pole of the wrong sign fitted PV better
+    than the sticky valve through the integrator (statistic -4 against 1129 with the sign
+    held), and the Hammerstein test missed the valve."""
+
+    def __init__(self, pv, process, gain_sign=None):
         self.pv = np.asarray(pv, dtype=float)
         self.max_delay = longest_delay(len(pv))
         stable = [math.exp(-1.0 / tau) for tau in TIME_CONSTANTS]
         self.poles = {"integrating": [1.0], None: stable + [1.0]}.get(process, stable)
+        self.gain_sign = gain_sign
 
     @property
     def samples(self):
@@ -160,7 +190,11 @@ class ProcessFit:
         xx = (a * a * squares[:, None, :-1] + 2 * a * b * neighbours[:, None]
               + b * b * squares[:, None, 1:] - m * mean * mean)
         tiny = 1e-12 * max(float(squares.max()), 1e-300)
-        return (yy - float(explained(xy, xx, tiny).max())) / m
+        gained = explained(xy, xx, tiny)
+        if self.gain_sign is not None:
+            # The gain is xy / xx (y centred), so its sign is xy's.
+            gained = np.where(self.gain_sign * xy > 0, gained, 0.0)
+        return (yy - float(gained.max())) / m
 
 
 def vertex(below, at, above):
@@ -174,13 +208,14 @@ def vertex(below, at, above):
     return 0.5 * (low - high) / bend if bend > 0 else 0.0
 
 
-def refine(op, pv, s_apparent, process):
+def refine(op, pv, s_apparent, process, gain_sign=None):
     """(S, J, S range, J range): the least loss on a grid of S over 0.5-4 times the apparent
     stiction and of J over 0-S, each then put at the vertex of a parabola through the least
     and its neighbours (S along the least loss over J at each S, J along the least point's S),
     and the span of the grid points whose loss is within INTERVAL_LR of it (samples x ln(L /
-    L_least)), widened by half a grid step each way."""
-    processes = ProcessFit(pv, process)
+    L_least)), widened by half a grid step each way; the process gain held to `gain_sign`
+    (None: free)."""
+    processes = ProcessFit(pv, process, gain_sign)
     op = np.ascontiguousarray(op, dtype=float)
     stick_grid = s_apparent * np.geomspace(0.5, 4.0, S_POINTS)
     slip_shares = np.linspace(0.0, 1.0, J_POINTS)
@@ -219,7 +254,12 @@ def friction(op, pv, process, period):
                                       oscillation.band_passed(pv, period))
     if not (math.isfinite(s) and s > 0):
         return math.nan, math.nan, (math.nan, math.nan), (math.nan, math.nan)
-    stick, slip, stick_range, slip_range = refine(op, pv, s, process)
+    # The process gain held to the sign the controller shows (`held_gain_sign`): S's and J's
+    # median relative errors on the development seeds 4040, 5050 and 6060 (291, 300 and 312
+    # records) went from 0.089, 0.090 and 0.083 to 0.088, 0.090 and 0.082 and from 0.205,
+    # 0.179 and 0.206 to 0.198, 0.178 and 0.206; on their integrating loops S from 0.20, 0.16
+    # and 0.17 to 0.18, 0.15 and 0.15, J from 0.43, 0.33 and 0.52 to 0.41, 0.30 and 0.50.
+    stick, slip, stick_range, slip_range = refine(op, pv, s, process, held_gain_sign(op, pv))
     # The fitted valve turns and slips only where OP was recorded; the real one where OP went
     # between two records, further by about a sample's travel at each end of the band (the
     # controller's answer to a slip turns OP back within a sample). At the true S the valve

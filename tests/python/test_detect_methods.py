@@ -181,13 +181,12 @@ def test_the_hammerstein_test_sees_a_valve_between_op_and_pv_and_none_without_on
     assert math.isnan(against_linear(np.full(op.size, 50.0), through_valve))
 
 
-def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():
-    rng = np.random.default_rng(8)
-    mv = np.cumsum(rng.normal(0, 1, 400))
-    pv = np.convolve(mv, [0.0, 0.0, 0.5, 0.3, 0.2])[:400] + rng.normal(0, 0.5, 400)
-    fit = quantify.ProcessFit(pv, None)
+def _least_squares_one_by_one(fit, mv, pv, gain_sign=None):
+    """The least mean squared residual of PV = K x + c over every pole, dead time and fraction
+    of `fit`, each candidate fitted on its own (of gain `gain_sign` only, when given: the
+    constant alone where none is)."""
     skip, n = fit.max_delay + 2, len(mv)
-    best = math.inf
+    best = math.inf if gain_sign is None else float(np.var(pv[skip:]))
     for pole in fit.poles:
         # MV through 1 / (1 - a q^-1) (an integrator at a = 1), written out sample by sample.
         x, state = [], 0.0
@@ -200,9 +199,19 @@ def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():
                 row = (1 - f) * x[skip - 1 - d:n - 1 - d] + f * x[skip - 2 - d:n - 2 - d]
                 design = np.column_stack((row, np.ones_like(row)))
                 coefficients, *_ = np.linalg.lstsq(design, pv[skip:], rcond=None)
+                if gain_sign is not None and gain_sign * coefficients[0] <= 0:
+                    continue  # a gain of the other sign explains nothing
                 residual = pv[skip:] - design @ coefficients
                 best = min(best, float(residual @ residual) / len(residual))
-    assert fit.loss(mv) == pytest.approx(best, rel=1e-9)
+    return best
+
+
+def test_the_process_fit_is_the_least_squares_of_every_candidate_one_by_one():
+    rng = np.random.default_rng(8)
+    mv = np.cumsum(rng.normal(0, 1, 400))
+    pv = np.convolve(mv, [0.0, 0.0, 0.5, 0.3, 0.2])[:400] + rng.normal(0, 0.5, 400)
+    fit = quantify.ProcessFit(pv, None)
+    assert fit.loss(mv) == pytest.approx(_least_squares_one_by_one(fit, mv, pv), rel=1e-9)
 
 
 @pytest.mark.parametrize("gain_sign", [1.0, -1.0])
@@ -213,24 +222,8 @@ def test_the_process_fit_holds_the_gain_to_the_sign_it_is_given(gain_sign):
     pv = -np.convolve(mv, [0.0, 0.0, 0.5, 0.3, 0.2])[:400] + rng.normal(0, 0.5, 400)
     free = quantify.ProcessFit(pv, None).loss(mv)
     held = quantify.ProcessFit(pv, None, gain_sign)
-    skip, n = held.max_delay + 2, len(mv)
-    best = float(np.var(pv[skip:]))  # no candidate of the sign: the constant alone
-    for pole in held.poles:
-        x, state = [], 0.0
-        for value in mv - (mv[0] if pole < 1 else np.mean(mv)):
-            state = pole * state + value
-            x.append(state)
-        x = np.array(x)
-        for d in range(held.max_delay + 1):
-            for f in quantify.DELAY_FRACTIONS:
-                row = (1 - f) * x[skip - 1 - d:n - 1 - d] + f * x[skip - 2 - d:n - 2 - d]
-                design = np.column_stack((row, np.ones_like(row)))
-                coefficients, *_ = np.linalg.lstsq(design, pv[skip:], rcond=None)
-                if gain_sign * coefficients[0] <= 0:
-                    continue  # a gain of the other sign explains nothing
-                residual = pv[skip:] - design @ coefficients
-                best = min(best, float(residual @ residual) / len(residual))
-    assert held.loss(mv) == pytest.approx(best, rel=1e-9)
+    assert held.loss(mv) == pytest.approx(_least_squares_one_by_one(held, mv, pv, gain_sign),
+                                          rel=1e-9)
     if gain_sign < 0:  # the record's own sign: as good as the free fit
         assert held.loss(mv) == pytest.approx(free, rel=1e-9)
     else:  # the wrong sign fits far worse than the process did

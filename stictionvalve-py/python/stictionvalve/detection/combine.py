@@ -39,12 +39,13 @@ BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 # four times that, as the grid over S and J and the process's misfit (an integrated load
 # above all) make the statistic larger than the chi-squared's. Since the fit holds the gain
 # to the controller's sign (`quantify.held_gain_sign`), chosen on the training records (seed
-# 7001, 1283 cycles, 360 sticky; with the score's threshold and either test): at 30, 293 sticky called and 65
-# stiction-free ones; at 40, 290 and 59; at 60, 282 and 51; before the sign was held, at 30,
-# 278 and 58 (60: the least at which both counts are better than before). With PV predicted,
-# the test was added for what the simulation missed before the sign was held (level loops
-# under load), and at 30 its passes let through more stiction-free cycles than they found
-# sticky ones (either test at 30: 134 of the training's 164 sticky cycles and 27 of its 412
+# 7001, 1283 cycles, 360 sticky; with the score's threshold and either test): at 30, 293
+# sticky called and 65 stiction-free ones; at 40, 290 and 59; at 60, 282 and 51; before the
+# sign was held, at 30, 278 and 58 (60: the least at which both counts are better than
+# before; held out, measured once, it found the same sticky cycles). With PV predicted, the
+# test was added for what the simulation missed before the sign was held (level loops under
+# load), and at 30 its passes let through more stiction-free cycles than they found sticky
+# ones (either test at 30: 134 of the training's 164 sticky cycles and 27 of its 412
 # stiction-free ones, against the simulation's 127 and 23; at 60, 132 and 23; at 100, 130 and
 # 23; development seeds at 60: 83 of 98 and 14 of 256, against 79 and 14).
 HAMMERSTEIN_LR = 60.0

@@ -42,8 +42,9 @@ UNSEEN_TRAVEL's best stays 1.5 with the vertex (1.25 and 1.75 no better on eithe
 
 Measured on the detector benchmark's 22 sticky records called sticky of 600
 (`python/bench/detect_benchmark.py`, seed 2026, held out; half of them measured through a
-second lag since stop 36): S comes back with a median relative error of 0.13 and J of 0.28
-(0.17 and 0.26 before the vertex); on its 26 first-order ones before stop 36, 0.13 and 0.22.
+second lag since stop 36): S comes back with a median relative error of 0.16 and J of 0.28
+(0.13 and 0.28 before the gain's sign was held, on 22 that differ by a few; 0.17 and 0.26
+before the vertex); on its 26 first-order ones before stop 36, 0.13 and 0.22.
 Twenty-odd records move a median by a few points: the report's section on 1000 sticky draws
 of the same seed reads a hundred. On its first 240 records, 13 called sticky: 0.15 and 0.23,
 and 0.12 and 0.25 before a compressed signal's turns were put within its band (on 13 that

@@ -42,7 +42,7 @@ BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 # 7001, 1283 cycles, 360 sticky; with the score's threshold and either test): at 30, 293
 # sticky called and 65 stiction-free ones; at 40, 290 and 59; at 60, 282 and 51; before the
 # sign was held, at 30, 278 and 58 (60: the least at which both counts are better than
-# before; held out, measured once, it found the same sticky cycles). With PV predicted, the
+# before; held out, measured once, it found as many sticky cycles). With PV predicted, the
 # test was added for what the simulation missed before the sign was held (level loops under
 # load), and at 30 its passes let through more stiction-free cycles than they found sticky
 # ones (either test at 30: 134 of the training's 164 sticky cycles and 27 of its 412

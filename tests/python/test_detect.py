@@ -162,9 +162,8 @@ def test_the_simulated_test_reads_a_negative_gain_as_a_positive_one_and_needs_it
     # explains PV from OP as well as the valve does.
     assert hammerstein.simulated_against_linear(window_op, y, gain_sign=-1.0) < \
         combine.HAMMERSTEIN_LR
-    free = quantify.ProcessFit(y, None)
-    assert free.loss(np.ascontiguousarray(window_op)) <= \
-        quantify.ProcessFit(y, None, 1.0).loss(np.ascontiguousarray(window_op))
+    free = hammerstein.against_linear(window_op, quantify.ProcessFit(y, None))
+    assert free < combine.HAMMERSTEIN_LR, free
 
 
 def test_a_cycle_of_fewer_than_four_samples_cannot_tell():

@@ -173,14 +173,18 @@ class _ProcessFit:
         return _Process(float(losses[row, d]), pole, float(b[row, d]), c, int(d), noise)
 
 
-def controller_gain_sign(op, pv):
+def controller_gain_sign(op, pv, least_correlation=0.0):
     """The process gain's sign as the controller's own action shows it: feedback moves OP
     against PV within a sample when the gain is positive (a reverse-acting controller), with PV
     when it is negative. A fit of PV on past OP cannot tell it: in a closed loop past OP also
     answers past PV. Measured: right on 90 of 90 plain-Python loops (self-regulating,
     integrating, with and without measurement noise) and 59 of 60 of the sweep's loops (the
-    other: a correlation of 0.03)."""
-    return -1.0 if feedback_correlation(op, pv) > 0 else 1.0
+    other: a correlation of 0.03). None where `feedback_correlation` is smaller in size than
+    `least_correlation` (the action too unclear to tell)."""
+    correlation = feedback_correlation(op, pv)
+    if abs(correlation) < least_correlation:
+        return None
+    return -1.0 if correlation > 0 else 1.0
 
 
 def feedback_correlation(op, pv):

@@ -110,7 +110,7 @@ class PredictionFit:
         return self.target - design @ coefficients
 
 
-def _against_linear(op, fit):
+def against_linear(op, fit):
     """samples x ln(L_linear / L_valve) of `fit` (its `loss(mv)` and `samples`) over the grid
     of S (2-200 % of OP's range in the window, so OP's unit does not matter) and J / S; nan
     when OP never moves. Stiction is a nonlinearity between OP and PV, so a cycle that the
@@ -143,9 +143,9 @@ def simulated_against_linear(op, pv, gain_sign=None):
     backwards."""
     if gain_sign is None:
         gain_sign = held_gain_sign(op, pv)
-    return _against_linear(op, ProcessFit(pv, None, gain_sign))
+    return against_linear(op, ProcessFit(pv, None, gain_sign))
 
 
 def predicted_against_linear(op, pv):
     """The statistic with PV predicted one step ahead (`PredictionFit`)."""
-    return _against_linear(op, PredictionFit(pv))
+    return against_linear(op, PredictionFit(pv))

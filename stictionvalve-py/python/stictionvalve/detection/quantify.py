@@ -76,7 +76,7 @@ import numpy as np
 from scipy.signal import lfilter
 
 from .._native import simulate as _simulate
-from ..loop import controller_gain_sign, feedback_correlation
+from ..loop import controller_gain_sign
 from . import bicoherence, oscillation
 
 TIME_CONSTANTS = (0.5, 1, 2, 4, 8, 16, 32, 64)  # in samples
@@ -100,8 +100,8 @@ UNSEEN_TRAVEL = 1.5
 INTERVAL_LR = 400.0
 
 
-# How clearly the controller's action must show the gain's sign (`feedback_correlation`) for a
-# fit to hold the gain to it (`held_gain_sign`). In a closed loop it shows clearly: on 2318
+# How clearly the controller's action must show the gain's sign (`loop.feedback_correlation`)
+# for a fit to hold the gain to it (`held_gain_sign`). In a closed loop it shows clearly: on 2318
 # cycling records of the training and development seeds (7001, 4040, 5050; every gain
 # positive) it was under -0.086 on 99 %, and of the sign on 2312; of the 6 read wrong, 5 were
 # within 0.035 of 0 (4 compressed records, whose noise the straight lines hide), 1 a
@@ -114,9 +114,7 @@ def held_gain_sign(op, pv):
     """The process gain's sign as the controller's action shows it (`loop.
     controller_gain_sign`), or None (the gain left free) where it shows it less clearly than
     CLEAR_FEEDBACK."""
-    if abs(feedback_correlation(op, pv)) < CLEAR_FEEDBACK:
-        return None
-    return controller_gain_sign(op, pv)
+    return controller_gain_sign(op, pv, CLEAR_FEEDBACK)
 
 
 def longest_delay(samples):

@@ -1,36 +1,49 @@
-"""The combined verdict: a small logistic model over the cycle's figures (`features.NAMES`),
-trained only on the project's synthetic plant records (`python/bench/train_combined.py`, which
-writes `combined_model.py`; no real record was used to train or tune it).
+"""The combined verdict: a small model of boosted trees over the cycle's figures (the
+`features.NAMES` that are not the oscillation test's own), trained only on the project's
+synthetic plant records (`python/bench/train_combined.py`, which writes `combined_model.py`;
+no real record was used to train or tune it).
 
-score = 1 / (1 + exp(-(b + sum_i w_i (x_i - m_i) / s_i))), with m_i and s_i the training
-records' mean and standard deviation of figure i; a figure the record cannot give (nan) counts
-as its mean, so adds nothing. The loop is called sticky when it oscillates (`oscillation`),
-the score reaches STICTION_SCORE and the Hammerstein test (`hammerstein`) passes, with PV
-simulated from OP (HAMMERSTEIN_LR) or predicted one step ahead (PREDICTION_LR): the shape of
-the cycle says stick-slip, and a sticky valve explains PV from OP better than a linear one
-(a cycle from aggressive tuning has a stick-slip shape when it is sampled slowly, but is
-linear between OP and PV). A sticky call scored under SURE_SCORE says it is borderline.
+score = 1 / (1 + exp(-(base + rate * sum of the trees' leaves))): each tree of depth two asks
+of two figures whether they are at or below a cut and gives a leaf value; a figure the record
+cannot give (nan) takes the training records' median, so it leans neither way. The loop is
+called sticky when it oscillates (`oscillation`), the score reaches STICTION_SCORE and the
+Hammerstein test (`hammerstein`) passes, with PV simulated from OP (HAMMERSTEIN_LR) or
+predicted one step ahead (PREDICTION_LR): the shape of the cycle says stick-slip, and a sticky
+valve explains PV from OP better than a linear one (a cycle from aggressive tuning has a
+stick-slip shape when it is sampled slowly, but is linear between OP and PV). The test's two
+statistics are figures of the model as well: how much better the valve explains PV weighs
+with the shape (a cycle whose shape says little but that a valve explains far better than a
+linear one is stiction's more often than not). A sticky call scored under SURE_SCORE says it
+is borderline.
+
+Why trees and not the logistic model of stops 33-38 (the shape's figures alone, weighed the
+same way for every loop): out of fold on the training records (seed 7001, 9000 loops, 3757
+cycles, 1035 sticky), the logistic model found 804 of the sticky cycles and let 130 of the
+2722 stiction-free ones through (at 0.3); with the two statistics as figures too, 840 and 140
+(0.4); the trees 887 and 97 (0.4). On the development seeds (4040 and 5050's sticky draws,
+765 cycles; the benchmark's mix of seeds 4040, 5050, 6060 and 3033, 135 sticky cycles and 413
+stiction-free ones) the logistic model found 608 and 114 and let 17 through, the trees 670
+and 122 and 18. A sticky level loop's OP is rounded where a self-regulating loop's is a
+triangle, and a tree can read one figure where another says which loop it is.
 """
 
 import math
 
 from . import combined_model
 
-# Chosen on the training records (python/bench/train_combined.py prints the table), never the
-# benchmark's: of the 1283 that cycle in 4 samples or more (3000 loops, each first order and
-# through a second lag; outside loads a third each sines, triangles and lagged square waves),
-# with the Hammerstein test, 77 % of the sticky ones are called sticky and 6.3 % of the
-# stiction-free ones that cycle at 0.3; 74 % and 3.6 % at 0.4; 80 % and 8.6 % at 0.2. Most
-# stiction-free records do not cycle, so of them all it is less. (On first-order loops alone,
-# stop 35's training: 80 % and 5.6 % at 0.3.)
-STICTION_SCORE = 0.3
-# How sure a sticky call is. Of the model's own training records (seed 7001, 6000) that this
-# model calls sticky, 205 of the 211 that score 0.7 or more are sticky, and 73 of the 125 that
-# score between STICTION_SCORE and 0.7 (`train_combined.py` prints the split for the model it
-# writes); on the development seeds' first-order records (3033, 4040 and 5050, 600 each) 68
-# of 71 and 16 of 29, on their lagged ones (4040, 5050) 32 of 33 and 22 of 29; 20 of their
-# 24 false alarms score under 0.7. So a call under SURE_SCORE is said to be borderline:
-# little better than a coin toss, worth a travel test before the valve is pulled.
+# Chosen on the training records' out-of-fold scores (python/bench/train_combined.py prints
+# the table), never the benchmark's: of the 3757 that cycle in 4 samples or more (9000 loops,
+# each first order and through a second lag; outside loads a third each sines, triangles and
+# lagged square waves), with the Hammerstein test, 907 of the 1035 sticky ones are called
+# sticky and 120 of the 2722 stiction-free ones at 0.3, 887 and 97 at 0.4, 862 and 73 at 0.5.
+# 0.4: the calls scoring 0.3-0.4 were sticky 20 times in 43, fewer than half; those scoring
+# 0.4-0.5, 25 in 49. Most stiction-free records do not cycle, so of them all it is less.
+STICTION_SCORE = 0.4
+# How sure a sticky call is. Of the training records' calls (out of fold), 800 of the 837
+# that score 0.7 or more are sticky, and 87 of the 147 that score between STICTION_SCORE and
+# 0.7; on the development seeds' benchmark mix (4040, 5050, 6060, 3033), 109 of 115 and 13
+# of 25. So a call under SURE_SCORE is said to be borderline: little better than a coin toss,
+# worth a travel test before the valve is pulled.
 SURE_SCORE = 0.7
 BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 
@@ -39,7 +52,7 @@ BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 # four times that, as the grid over S and J and the process's misfit (an integrated load
 # above all) make the statistic larger than the chi-squared's. Since the fit holds the gain
 # to the controller's sign (`quantify.held_gain_sign`), chosen on the training records (seed
-# 7001, 1283 cycles, 360 sticky; with the score's threshold and either test): at 30, 293
+# 7001, 1283 cycles, 360 sticky; with stop 38's logistic score and either test): at 30, 293
 # sticky called and 65 stiction-free ones; at 40, 290 and 59; at 60, 282 and 51; before the
 # sign was held, at 30, 278 and 58 (60: the least at which both counts are better than
 # before; held out, measured once, it found as many sticky cycles). With PV predicted, the
@@ -48,6 +61,7 @@ BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 # ones (either test at 30: 134 of the training's 164 sticky cycles and 27 of its 412
 # stiction-free ones, against the simulation's 127 and 23; at 60, 132 and 23; at 100, 130 and
 # 23; development seeds at 60: 83 of 98 and 14 of 256, against 79 and 14).
+# The trees were grown with both thresholds as they are (they see the statistics too).
 HAMMERSTEIN_LR = 60.0
 PREDICTION_LR = 60.0
 # The test's two fits: (figure, threshold, how PV is read).
@@ -72,16 +86,27 @@ def sticky(score, figures):
     return math.isfinite(score) and score >= STICTION_SCORE and valve_seen(figures)
 
 
-def score(figures):
-    """The score in [0, 1] of a cycle's figures, nan without figures."""
+def leaf(tree, figures):
+    """The leaf value one tree of the model gives the figures (a dict holding every name the
+    tree asks about): a node is (name, cut, node at or below the cut, node above), a leaf a
+    number."""
+    while isinstance(tree, tuple):
+        name, cut, below, above = tree
+        tree = below if figures[name] <= cut else above
+    return tree
+
+
+def score(figures, model=None):
+    """The score in [0, 1] of a cycle's figures (nan without figures) by `model`, in
+    `combined_model.MODEL`'s format (that model by default)."""
     if not figures:
         return math.nan
-    model = combined_model.MODEL
-    z = model["intercept"]
-    for name, (mean, spread, weight) in model["weights"].items():
+    model = combined_model.MODEL if model is None else model
+    read = {}
+    for name, median in model["fill"].items():
         value = figures.get(name, math.nan)
-        if value is not None and math.isfinite(value) and spread > 0:
-            z += weight * (value - mean) / spread
+        read[name] = value if value is not None and math.isfinite(value) else median
+    z = model["base"] + model["rate"] * sum(leaf(tree, read) for tree in model["trees"])
     return 1.0 / (1.0 + math.exp(-max(min(z, 50.0), -50.0)))
 
 

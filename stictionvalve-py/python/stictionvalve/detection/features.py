@@ -15,7 +15,7 @@ period in samples:
 - hammerstein, hammerstein_prediction: the Hammerstein test's statistics, samples x
   ln(L_linear / L_valve), how much better a sticky valve than a linear one explains PV from OP,
   PV simulated from MV and predicted one step ahead (`hammerstein`; the verdict's second
-  condition, not figures of the combined model);
+  condition, and figures of the combined model too);
 - spectral_phase: |angle| of OP against -PV at the cycle's frequency (the cross-spectrum's
   phase, pi/2 when OP is PV's integral, 0 when OP mirrors PV), Horch's idea read from the
   spectrum rather than from zero crossings.

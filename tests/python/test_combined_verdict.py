@@ -1,0 +1,64 @@
+"""The combined verdict's score: the trees are read as written, trained as boosting says, and
+the committed model asks only for figures the detector computes."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bench import boosted_trees
+from stictionvalve.detection import combine, combined_model, features
+
+
+def logistic(z):
+    return 1.0 / (1.0 + math.exp(-z))
+
+
+# base 0.5, rate 0.1: a tree on a (and b below its cut) and a tree that is a leaf alone.
+MODEL = {"base": 0.5, "rate": 0.1, "fill": {"a": 1.0, "b": 5.0},
+         "trees": (("a", 2.0, ("b", 4.0, 1.0, 3.0), -1.0), -0.5)}
+
+
+@pytest.mark.parametrize("figures, leaves", [
+    ({"a": 2.0, "b": 4.0}, 1.0 - 0.5),  # at the cut is below it, both times
+    ({"a": 2.0, "b": 4.5}, 3.0 - 0.5),
+    ({"a": 3.0, "b": 0.0}, -1.0 - 0.5),
+    ({"a": math.nan}, 3.0 - 0.5),  # a missing figure is the training median: a 1, b 5
+    ({"a": None, "b": 4.0}, 1.0 - 0.5),
+])
+def test_a_tree_is_read_at_or_below_its_cut_and_a_missing_figure_as_the_median(figures,
+                                                                                leaves):
+    assert combine.score(figures, MODEL) == pytest.approx(logistic(0.5 + 0.1 * leaves))
+
+
+def test_no_figures_have_no_score():
+    assert math.isnan(combine.score({}, MODEL))
+
+
+def test_boosting_finds_the_cut_on_the_figure_that_tells():
+    rng = np.random.default_rng(5)
+    x = np.column_stack([rng.uniform(0, 1, 600), rng.normal(0, 1, 600)])
+    y = (x[:, 0] > 0.6).astype(float)
+    model = boosted_trees.fit(x, y, ("tells", "noise"), rounds=40)
+    name, cut, _, _ = model["trees"][0]
+    # The first tree splits where the labels change, within a quantile bin (1/24) of it.
+    assert name == "tells" and abs(cut - 0.6) <= 1 / 24 + 0.01
+    above = [combine.score({"tells": t, "noise": n}, model) for t, n in ((0.7, 2.0), (0.9, -2.0))]
+    below = [combine.score({"tells": t, "noise": n}, model) for t, n in ((0.5, 2.0), (0.1, -2.0))]
+    assert min(above) > 0.8 and max(below) < 0.2, (above, below)
+
+
+def test_the_committed_model_reads_the_figures_the_detector_computes():
+    # Every figure but the oscillation test's own; a model trained on another set of figures
+    # would read a median where the detector gives a value, and say nothing about it.
+    read = {n for n in features.NAMES if n not in ("regularity", "correlation")}
+    model = combined_model.MODEL
+    assert set(model["fill"]) == read
+
+    def names(tree):
+        if not isinstance(tree, tuple):
+            return set()
+        return {tree[0]} | names(tree[2]) | names(tree[3])
+
+    assert set().union(*map(names, model["trees"])) <= read
+    assert len(model["trees"]) == boosted_trees.ROUNDS

@@ -20,7 +20,7 @@ The score's threshold and how sure a call is are read off out-of-fold scores (FO
 loop's two records in one fold, scored by trees grown on the other folds), as trees score
 their own training records higher than new ones.
 
-Run: python python/bench/train_combined.py [LOOPS] [JOBS]  (LOOPS 9000: about 45 minutes on
+Run: python python/bench/train_combined.py [LOOPS] [JOBS]  (LOOPS 9000: about 40 minutes on
 two cores)
 """
 
@@ -64,8 +64,8 @@ def training_period(rng):
 def example(seed, lagged, index, samples=751):
     """(figures of MODEL_FEATURES, label) of one record, or None where it does not reach the
     model."""
-    kind, _, record = draw_case(seed, index, samples, external_period=training_period,
-                                lagged=lagged)
+    _, _, record = draw_case(seed, index, samples, external_period=training_period,
+                             lagged=lagged)
     found = detect(record.op, record.pv, time=record.time, quantify_friction=False)
     # The model decides only on records that pass the oscillation test (the verdict's
     # gate), so it learns on those alone.

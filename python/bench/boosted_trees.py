@@ -31,12 +31,13 @@ def fit(x, y, names, rounds=ROUNDS):
     share = min(max(float(np.mean(y)), 1e-6), 1 - 1e-6)  # a fold of one class
     base = float(np.log(share / (1 - share)))
     logits = np.full(len(y), base)
+    records = [dict(zip(names, row)) for row in filled]  # as `leaf` reads them
     trees = []
     for _ in range(rounds):
         p = 1 / (1 + np.exp(-logits))
         tree = _grow(np.arange(len(y)), y - p, p * (1 - p), binned, cuts, names, 0)
         trees.append(tree)
-        logits += RATE * np.array([leaf(tree, dict(zip(names, row))) for row in filled])
+        logits += RATE * np.array([leaf(tree, record) for record in records])
     return {"fill": {n: float(v) for n, v in zip(names, fill)}, "base": base, "rate": RATE,
             "trees": trees}
 

@@ -62,8 +62,7 @@ def training_period(rng):
 
 
 def example(seed, lagged, index, samples=751):
-    """(figures of MODEL_FEATURES, label) of one record, or None where it does not reach the
-    model."""
+    """(figures, label) of one record, or None where it does not reach the model."""
     _, _, record = draw_case(seed, index, samples, external_period=training_period,
                              lagged=lagged)
     found = detect(record.op, record.pv, time=record.time, quantify_friction=False)
@@ -73,38 +72,46 @@ def example(seed, lagged, index, samples=751):
         return None
     if record.sticky and not oscillation.find(record.pv_true).oscillates:
         return None
-    return [found.figures[name] for name in MODEL_FEATURES], 1.0 if record.sticky else 0.0
+    return found.figures, 1.0 if record.sticky else 0.0
 
 
 def examples(count, seed=TRAINING_SEED, jobs=1):
-    """(figures, labels, loop indices) of the records that reach the model: `count` loops,
-    each first order as drawn and through a second lag."""
+    """(figures dicts, labels, loop indices) of the records that reach the model: `count`
+    loops, each first order as drawn and through a second lag."""
     drawn = list(itertools.product((False, True), range(count)))
     with ProcessPoolExecutor(jobs) as pool:
         found = list(pool.map(example, itertools.repeat(seed), *zip(*drawn), chunksize=50))
-    kept = [(row, (lagged, index)) for row, (lagged, index) in zip(found, drawn) if row]
-    x = np.array([row for (row, _), _ in kept], dtype=float)
+    kept = [(row, index) for row, (_, index) in zip(found, drawn) if row]
+    figures = [row[0] for row, _ in kept]
     y = np.array([label for (_, label), _ in kept])
-    return x, y, np.array([index for _, (_, index) in kept])
+    return figures, y, np.array([index for _, index in kept])
 
 
-def scores(model, x):
-    return np.array([combine.score(dict(zip(MODEL_FEATURES, row)), model) for row in x])
+def matrix(figures):
+    """The figures of MODEL_FEATURES, a row a record (`boosted_trees.fit` reads them so)."""
+    return np.array([[f[name] for name in MODEL_FEATURES] for f in figures], dtype=float)
 
 
-def out_of_fold(x, y, loops):
+def scores(model, figures):
+    return np.array([combine.score(f, model) for f in figures])
+
+
+def out_of_fold(figures, y, loops):
     """Each record's score by trees grown without its loop's fold."""
     fold = loops % FOLDS
+    x = matrix(figures)
     found = np.empty(len(y))
     for k in range(FOLDS):
         model = boosted_trees.fit(x[fold != k], y[fold != k], MODEL_FEATURES)
-        found[fold == k] = scores(model, x[fold == k])
+        found[fold == k] = scores(model, [f for f, i in zip(figures, fold) if i == k])
     return found
 
 
-def seen(x):
-    """The Hammerstein test's verdict of each record (`combine.valve_seen`)."""
-    return np.array([combine.valve_seen(dict(zip(MODEL_FEATURES, row))) for row in x])
+def seen(figures, simulated=combine.HAMMERSTEIN_LR, predicted=combine.PREDICTION_LR):
+    """Each record's Hammerstein verdict (`combine.valve_seen`) at these thresholds."""
+    (sim_name, _, sim_how), (pred_name, _, pred_how) = combine.HAMMERSTEIN_FITS
+    fits = ((sim_name, simulated, sim_how), (pred_name, predicted, pred_how))
+    return np.array([combine.valve_seen(f, fits) for f in figures])
 
 
 def written(node, indent):
@@ -139,17 +146,29 @@ def write(model, count, y):
 def main():
     count = int(sys.argv[1]) if len(sys.argv) > 1 else LOOPS
     jobs = int(sys.argv[2]) if len(sys.argv) > 2 else 1
-    x, y, loops = examples(count, jobs=jobs)
-    write(boosted_trees.fit(x, y, MODEL_FEATURES), count, y)
+    figures, y, loops = examples(count, jobs=jobs)
+    write(boosted_trees.fit(matrix(figures), y, MODEL_FEATURES), count, y)
     print(f"{len(y)} examples ({int(y.sum())} sticky); out of fold, with the Hammerstein test:")
-    held = out_of_fold(x, y, loops)
-    valve = seen(x)
-    # The verdict's threshold is chosen from these training records, never the benchmark's.
+    held = out_of_fold(figures, y, loops)
+    valve = seen(figures)
+    # The verdict's thresholds are chosen from these training records, never the benchmark's.
     print("  score threshold: sticky cycles called, stiction-free ones called")
-    for threshold in (0.2, 0.3, 0.4, 0.5, 0.6, 0.7):
+    for threshold in (0.2, 0.3, 0.4, 0.45, 0.5, 0.6, 0.7):
         called = (held >= threshold) & valve
-        print(f"  {threshold:.1f}: {int(called[y == 1].sum())} of {int(y.sum())}, "
+        print(f"  {threshold:.2f}: {int(called[y == 1].sum())} of {int(y.sum())}, "
               f"{int(called[y == 0].sum())} of {int((1 - y).sum())}")
+    print("  calls scoring in each band (the test passed): sticky ones of all")
+    for low in np.arange(0.3, 0.65, 0.05):
+        part = (held >= low) & (held < low + 0.05) & valve
+        print(f"  {low:.2f}-{low + 0.05:.2f}: {int(part[y == 1].sum())} of {int(part.sum())}")
+    print(f"  the Hammerstein test's thresholds, simulated and predicted (score "
+          f"{combine.STICTION_SCORE:g}): sticky, stiction-free called")
+    scored = held >= combine.STICTION_SCORE
+    for simulated, predicted in ((60, 60), (60, 40), (60, 30), (60, 20), (100, 30), (30, 30)):
+        called = scored & seen(figures, simulated, predicted)
+        print(f"  {simulated}, {predicted}: {int(called[y == 1].sum())}, "
+              f"{int(called[y == 0].sum())}")
+    print(f"  without the test: {int(scored[y == 1].sum())}, {int(scored[y == 0].sum())}")
     called = (held >= combine.STICTION_SCORE) & valve
     sure = called & ~combine.borderline(held)
     for name, part in (("borderline", called & ~sure), ("sure", sure)):

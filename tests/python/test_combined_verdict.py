@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from bench import boosted_trees
+from bench import boosted_trees, train_combined
 from stictionvalve.detection import combine, combined_model, features
 
 
@@ -62,3 +62,28 @@ def test_the_committed_model_reads_the_figures_the_detector_computes():
 
     assert set().union(*map(names, model["trees"])) <= read
     assert len(model["trees"]) == boosted_trees.ROUNDS
+
+
+@pytest.mark.parametrize("score, simulated, predicted, sticky", [
+    (combine.STICTION_SCORE, combine.HAMMERSTEIN_LR, math.nan, True),  # at the thresholds
+    (combine.STICTION_SCORE, math.nan, combine.PREDICTION_LR, True),  # either fit will do
+    (combine.STICTION_SCORE - 1e-9, 1e3, 1e3, False),  # the shape says too little
+    (0.99, combine.HAMMERSTEIN_LR - 1e-9, combine.PREDICTION_LR - 1e-9, False),  # no valve
+    (0.99, math.nan, math.nan, False),  # neither fit could be read
+    (math.nan, 1e3, 1e3, False),  # no figures, no score
+])
+def test_a_sticky_call_needs_the_score_and_either_fit_of_the_hammerstein_test(score, simulated,
+                                                                                predicted,
+                                                                                sticky):
+    figures = {"hammerstein": simulated, "hammerstein_prediction": predicted}
+    assert combine.sticky(score, figures) is sticky
+
+
+def test_training_tries_the_hammerstein_test_at_other_thresholds():
+    figures = [{"hammerstein": 50.0, "hammerstein_prediction": math.nan},
+               {"hammerstein": 10.0, "hammerstein_prediction": 25.0}]
+    assert list(train_combined.seen(figures, 60, 30)) == [False, False]
+    assert list(train_combined.seen(figures, 40, 30)) == [True, False]
+    assert list(train_combined.seen(figures, 60, 20)) == [False, True]
+    # At the verdict's own thresholds, the verdict's own rule.
+    assert list(train_combined.seen(figures)) == [combine.valve_seen(f) for f in figures]

@@ -174,7 +174,7 @@ def test_the_hammerstein_test_sees_a_valve_between_op_and_pv_and_none_without_on
     # without its fractions of a sample the linear record's statistic was 109. The white noise
     # on PV biases a predictor without a noise model: without it, 41.
     assert sticky > 5 * threshold, sticky
-    assert not_sticky < combine.HAMMERSTEIN_LR, not_sticky
+    assert not_sticky < threshold, not_sticky
     # OP's unit does not matter: the grid is a share of OP's range.
     scaled = against_linear(op * 10, through_valve)
     assert scaled == pytest.approx(sticky, rel=1e-9)

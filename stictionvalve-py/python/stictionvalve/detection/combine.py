@@ -20,11 +20,12 @@ Why trees and not the logistic model of stops 33-38 (the shape's figures alone, 
 same way for every loop): out of fold on the training records (seed 7001, 9000 loops, 3757
 cycles, 1035 sticky), the logistic model found 804 of the sticky cycles and let 130 of the
 2722 stiction-free ones through (at 0.3); with the two statistics as figures too, 840 and 140
-(0.4); the trees 887 and 97 (0.4). On the development seeds (4040 and 5050's sticky draws,
-765 cycles; the benchmark's mix of seeds 4040, 5050, 6060 and 3033, 135 sticky cycles and 413
-stiction-free ones) the logistic model found 608 and 114 and let 17 through, the trees 670
-and 122 and 18. A sticky level loop's OP is rounded where a self-regulating loop's is a
-triangle, and a tree can read one figure where another says which loop it is.
+(0.4); the trees 887 and 97 (0.4; the Hammerstein test at 60 as then). On the development
+seeds (4040 and 5050's sticky draws, 765 cycles; the benchmark's mix of seeds 4040, 5050,
+6060 and 3033, 135 sticky cycles and 413 stiction-free ones) the logistic model found 608 and
+114 and let 17 through, the trees 670 and 122 and 18. A sticky level loop's OP is rounded
+where a self-regulating loop's is a triangle, and a tree can read one figure where another
+says which loop it is.
 """
 
 import math
@@ -32,38 +33,49 @@ import math
 from . import combined_model
 
 # Chosen on the training records' out-of-fold scores (python/bench/train_combined.py prints
-# the table), never the benchmark's: of the 3757 that cycle in 4 samples or more (9000 loops,
+# the tables), never the benchmark's: of the 3757 that cycle in 4 samples or more (9000 loops,
 # each first order and through a second lag; outside loads a third each sines, triangles and
-# lagged square waves), with the Hammerstein test, 907 of the 1035 sticky ones are called
-# sticky and 120 of the 2722 stiction-free ones at 0.3, 887 and 97 at 0.4, 862 and 73 at 0.5.
-# 0.4: the calls scoring 0.3-0.4 were sticky 20 times in 43, fewer than half; those scoring
-# 0.4-0.5, 25 in 49. Most stiction-free records do not cycle, so of them all it is less.
-STICTION_SCORE = 0.4
-# How sure a sticky call is. Of the training records' calls (out of fold), 800 of the 837
-# that score 0.7 or more are sticky, and 87 of the 147 that score between STICTION_SCORE and
-# 0.7; on the development seeds' benchmark mix (4040, 5050, 6060, 3033), 109 of 115 and 13
-# of 25. So a call under SURE_SCORE is said to be borderline: little better than a coin toss,
+# lagged square waves), with the Hammerstein test, 913 of the 1035 sticky ones are called
+# sticky and 103 of the 2722 stiction-free ones at 0.4, 904 and 89 at 0.45, 888 and 74 at 0.5.
+# 0.45: the calls scoring 0.40-0.45 were sticky 9 times in 23, fewer than half; those scoring
+# 0.45-0.50, 16 in 31. Most stiction-free records do not cycle, so of them all it is less.
+STICTION_SCORE = 0.45
+# How sure a sticky call is. Of the training records' calls (out of fold), 819 of the 856
+# that score 0.7 or more are sticky, and 85 of the 137 that score between STICTION_SCORE and
+# 0.7; on the development seeds' benchmark mix (4040, 5050, 6060, 3033), 109 of 116 and 13 of
+# 23. So a call under SURE_SCORE is said to be borderline: little better than a coin toss,
 # worth a travel test before the valve is pulled.
 SURE_SCORE = 0.7
 BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 
 # The Hammerstein test's thresholds on samples x ln(L_linear / L_valve), chi-squared with two
-# degrees of freedom for a linear valve: 13.8 at p = 0.001. With PV simulated from OP, over
-# four times that, as the grid over S and J and the process's misfit (an integrated load
-# above all) make the statistic larger than the chi-squared's. Since the fit holds the gain
-# to the controller's sign (`quantify.held_gain_sign`), chosen on the training records (seed
-# 7001, 1283 cycles, 360 sticky; with stop 38's logistic score and either test): at 30, 293
-# sticky called and 65 stiction-free ones; at 40, 290 and 59; at 60, 282 and 51; before the
-# sign was held, at 30, 278 and 58 (60: the least at which both counts are better than
-# before; held out, measured once, it found as many sticky cycles). With PV predicted, the
-# test was added for what the simulation missed before the sign was held (level loops under
-# load), and at 30 its passes let through more stiction-free cycles than they found sticky
-# ones (either test at 30: 134 of the training's 164 sticky cycles and 27 of its 412
-# stiction-free ones, against the simulation's 127 and 23; at 60, 132 and 23; at 100, 130 and
-# 23; development seeds at 60: 83 of 98 and 14 of 256, against 79 and 14).
-# The trees were grown with both thresholds as they are (they see the statistics too).
+# degrees of freedom for a linear valve: 13.8 at p = 0.001. With PV simulated from OP, 60,
+# over four times that: the grid over S and J and the process's misfit (an integrated load
+# above all) make the statistic larger than the chi-squared's (a linear level loop under load
+# and a fast integral action, tests/python/test_detect.py, reads 59 simulated, 2 predicted).
+# With PV predicted one step ahead, 30: the predictor reads the load a step at a time and has
+# a noise model, so its statistic stays nearer the chi-squared's (the unit tests' linear
+# first-order process reads 2, and 15 simulated). Chosen on the training records'
+# out-of-fold scores (seed 7001, 3757 cycles, 1035 sticky; the score at 0.45): with the
+# simulation at 60, the prediction at 60 called 878 sticky cycles and 86 stiction-free ones,
+# at 40 897 and 89, at 30 904 and 89, at 20 907 and 89, without the test 919 and 98; with the
+# prediction at 30, the simulation at 100 890 and 75, at 60 904 and 89, at 30 912 and 94. The
+# trees read both statistics, so the test need not ask as much as when the score read the
+# shape alone: of the calls scoring 0.7 or more, 800 of 837 were sticky with the prediction at
+# 60, 819 of 856 at 30. Development seeds (the score at 0.45 against 0.4 with both tests at
+# 60, as at stop 39): on the sticky draws of 4040 and 5050, 680 of 765 cycles found against
+# 670; on the benchmark mix, 122 of 135 sticky cycles as before, and 17 of 413 stiction-free
+# ones against 18. Both at 30 found 684 of the 765 and let 19 through, and the simulation
+# saw a valve in the linear level loop above.
+# Before (stops 38-39, the score a logistic model of the shape alone and then the trees at
+# 0.4): 60 for either; with the simulated fit holding the gain's sign, at 30, 293 of the
+# training's 360 sticky cycles called and 65 stiction-free ones, at 60 282 and 51. The
+# prediction was added for what the simulation missed before the sign was held (level loops
+# under load), and at 30 then its passes let through more stiction-free cycles than they found
+# sticky ones (either test at 30: 134 of the training's 164 sticky cycles and 27 of its 412
+# stiction-free ones, against the simulation's 127 and 23).
 HAMMERSTEIN_LR = 60.0
-PREDICTION_LR = 60.0
+PREDICTION_LR = 30.0
 # The test's two fits: (figure, threshold, how PV is read).
 HAMMERSTEIN_FITS = (("hammerstein", HAMMERSTEIN_LR, "simulated"),
                     ("hammerstein_prediction", PREDICTION_LR, "predicted one step ahead"))
@@ -75,10 +87,11 @@ def passes(statistic, threshold):
     return None if math.isnan(statistic) else bool(statistic >= threshold)
 
 
-def valve_seen(figures):
-    """Whether either fit of the Hammerstein test sees a valve between OP and PV."""
+def valve_seen(figures, fits=HAMMERSTEIN_FITS):
+    """Whether either fit of the Hammerstein test sees a valve between OP and PV (`fits` in
+    HAMMERSTEIN_FITS's form: other thresholds are tried so in training)."""
     return any(passes(figures.get(name, math.nan), threshold) is True
-               for name, threshold, _ in HAMMERSTEIN_FITS)
+               for name, threshold, _ in fits)
 
 
 def sticky(score, figures):

@@ -31,6 +31,8 @@ with it). Those figures are from before the simulation held the gain's sign; sin
 test at 60, `combine`), 282 of the training's 360 sticky cycles found and 51 of its 923
 stiction-free ones, against 278 and 58 with the gain free; on the development seeds' sticky
 draws (4040 and 5050) 608 of 765 cycles against 591, integrating ones 159 of 215 against 132.
+The prediction's threshold is 30 since the score became trees that read both statistics
+(`combine`; the simulation's stays 60).
 """
 
 import math

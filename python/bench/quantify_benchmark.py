@@ -19,8 +19,8 @@ import detect_benchmark
 from detect_benchmark import BENCH_SEED, ORDERS, against_truth, legible, readable
 from stictionvalve.detection import MIN_PERIOD_SAMPLES
 
-# The report's sample: about one sticky draw in six cycles and one in nine is called sticky
-# (3000 held-out draws: 548 and 339), so a thousand give about a hundred.
+# The report's sample: about one sticky draw in six cycles and one in eight is called sticky
+# (3000 held-out draws: 548 and 393 at stop 40), so a thousand give over a hundred (115).
 REPORT_RECORDS = 1000
 
 

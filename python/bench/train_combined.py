@@ -109,8 +109,8 @@ def out_of_fold(figures, y, loops):
 
 def seen(figures, simulated=combine.HAMMERSTEIN_LR, predicted=combine.PREDICTION_LR):
     """Each record's Hammerstein verdict (`combine.valve_seen`) at these thresholds."""
-    (sim_name, _, sim_how), (pred_name, _, pred_how) = combine.HAMMERSTEIN_FITS
-    fits = ((sim_name, simulated, sim_how), (pred_name, predicted, pred_how))
+    fits = tuple((name, threshold, how) for (name, _, how), threshold
+                 in zip(combine.HAMMERSTEIN_FITS, (simulated, predicted)))
     return np.array([combine.valve_seen(f, fits) for f in figures])
 
 

@@ -252,10 +252,15 @@ def _refined(slip, noise=0.02, stick=3.0):
     and J = `slip` on a triangle OP of 8 % peak to peak through a first-order process."""
     rng = np.random.default_rng(11)
     op = 50 + 4 * (2 / math.pi) * np.arcsin(np.sin(2 * math.pi * T[:750] / 40))
-    # A time constant of 4 samples, one of the fit's, and the process at rest at the start (MV
-    # about 50 % from it), so the true valve fits all but the noise.
-    # The revised valve as SPEC section 2 writes it (python/isa/reference.py, not the crate).
-    mv = np.array(reference.revised(op, (stick + slip) / 2, (stick - slip) / 2))
+    # The valve moves between records: the revised valve as SPEC section 2 writes it
+    # (python/isa/reference.py, not the crate) on OP four times a sample (the triangle is
+    # straight between records; interpolated, so that its corners are the records' exactly),
+    # and the process answers MV's mean over each sample's interval. A time constant of 4
+    # samples, one of the fit's, and the process at rest at the start (MV about 50 % from it),
+    # so the true valve fits all but the noise.
+    fine_op = np.interp(np.arange(749 * 4 + 1) / 4, T[:750], op)
+    fine_mv = reference.revised(fine_op, (stick + slip) / 2, (stick - slip) / 2)
+    mv = np.array([fine_mv[0]] + [sum(fine_mv[4 * k - 3:4 * k + 1]) / 4 for k in range(1, 750)])
     pv = _first_order(mv - 50, pole=math.exp(-1 / 4))
     pv = pv + rng.normal(0, noise, op.size)
     # The S grid is 0.5-4 times the apparent stiction in 15 geometric steps (of 16 %): its
@@ -266,12 +271,24 @@ def _refined(slip, noise=0.02, stick=3.0):
 
 def test_the_hammerstein_fit_finds_the_valve_that_made_the_record():
     stick, slip, stick_range, slip_range = _refined(1.5)
-    # On the grid's own point, the vertex of the parabola through it and its neighbours.
-    assert stick == pytest.approx(3.0, rel=0.01)
-    assert slip == pytest.approx(1.5, abs=0.05)  # J runs over 0-S in tenths of S (0.3)
+    # On the grid's own point, the vertex of the parabola through it and its neighbours: the
+    # loss between grid points is no parabola, and noise-free the vertex lands 1.3 % below S
+    # and 0.08 above J (J runs over 0-S in tenths of S, 0.3).
+    assert stick == pytest.approx(3.0, rel=0.02)
+    assert slip == pytest.approx(1.5, abs=0.1)
     # Nearly noise-free, only the grid's own point and its half steps are near the best.
     assert stick_range[0] < 3.0 < stick_range[1] and stick_range[1] / stick_range[0] < 1.4
     assert slip_range[0] < 1.5 < slip_range[1] and slip_range[1] - slip_range[0] < 0.8
+
+
+def test_the_fitted_valve_slips_between_records_and_is_averaged_over_the_interval():
+    # OP 50, 51, 52, 53 is 0.25 a step four times a sample; fs = 1.25, fd = 0.5. By hand: the
+    # valve slips once OP has gone more than fs, at 51.5 (the 6th fine step), to 51.5 - fd,
+    # then moves with OP less fd: fine MV 50 x 6, 51, 51.25, 51.5, 51.75, 52, 52.25, 52.5.
+    # MV[2] is the mean of fine steps 5-8, MV[3] of 9-12. Stepped at the record's rate the
+    # valve would slip on record 2 to 51.5.
+    mv = quantify.between_samples(np.array([50.0, 51.0, 52.0, 53.0]), 1.25, 0.5)
+    assert mv == pytest.approx([50.0, 50.0, (50 + 51 + 51.25 + 51.5) / 4, 52.125], abs=1e-12)
 
 
 def test_the_vertex_of_a_parabola_in_ln_l_is_found_between_grid_points():

@@ -5,7 +5,9 @@ PV against OP, both band-passed around the cycle (`bicoherence.apparent_stiction
 S is looked for: 0.5-4 times it (the ellipse's width fell short of the true S by 1.1-4
 times on the benchmark's sticky records: a stick-slip cycle is no ellipse). Within that, S and
 J are the least loss of a Hammerstein fit on a grid (J over 0-S): the revised model
-(`simulate`) maps OP to MV for a trial (S, J); the process is fitted to PV as a simulation
+(`simulate`) maps OP to MV for a trial (S, J), stepped four times a sample on OP interpolated
+between records and averaged over each sample (`between_samples`: a valve slips between two
+records); the process is fitted to PV as a simulation
 from MV, not as a one-step prediction, so measurement noise does not enter the regressors: for
 each pole a = exp(-1 / tau) on a grid of time constants (or a = 1, integrating) and each dead
 time d + f (whole and fractional samples), x = MV filtered by 1 / (1 - a q^-1) and delayed by
@@ -38,7 +40,8 @@ second-order loop's lag (time constants 0.5-16 samples, up to the first pole's),
 0.226 and 0.201; for integrating loops PV differenced (the load then enters as it does, at the
 input, not integrated), J 0.45 and 0.24 on them against 0.46 and 0.34, but `detect` is not
 told the process, and chosen by the explained share of PV it made seed 4040's J worse (0.235).
-UNSEEN_TRAVEL's best stays 1.5 with the vertex (1.25 and 1.75 no better on either seed).
+UNSEEN_TRAVEL's best stays 1.5 with the vertex (1.25 and 1.75 no better on either seed; 1.25
+since the valve is stepped between records, `SUBSTEPS`).
 
 Measured on the detector benchmark's 22 sticky records called sticky of 600
 (`python/bench/detect_benchmark.py`, seed 2026, held out; half of them measured through a
@@ -90,8 +93,28 @@ J_POINTS = 11  # 0, 0.1 S, ..., S
 # S is the fit's plus OP's mean travel in this many samples: chosen on the development records
 # (seed 3033, 21 sticky ones called sticky: S's median error 0.26 without, 0.11 with), checked
 # on the benchmark's held-out ones (seed 2026: 0.19 without, 0.13 with); J is left as fitted (no
-# such term helped it on either).
-UNSEEN_TRAVEL = 1.5
+# such term helped it on either); 1.5 then. Since the valve is stepped between records
+# (`SUBSTEPS`), it slips where OP crosses its band, not on the record after, and needs less:
+# S's median relative error with 1, 1.25, 1.5 and 1.75 on the cached windows of seeds 4040 and
+# 5050 (684 records) 0.095, 0.090, 0.098 and 0.111 (median signed error -0.058, -0.024,
+# +0.003, +0.030); through the whole pipeline with 1.25 against 1.5, seeds 5050 and 6060, 0.084
+# and 0.089 against 0.100 and 0.090, S in S_range on 93 % and 92 % against 91 % and 93 %.
+UNSEEN_TRAVEL = 1.25
+# The valve is stepped this many times a sample (`between_samples`). With one, J came back
+# too small on the development seeds' sticky records called sticky (median signed error
+# -0.11; -0.38 on integrating loops): the fit shrinks a slip it can only put on a record. On
+# the cached windows of seeds 4040 and 5050 (684 records) J's median relative error went
+# from 0.227 to 0.210, 0.209 and 0.212 with 2, 4 and 8 steps, S's from 0.094 to 0.098, 0.098
+# and 0.097. Through the whole pipeline (3000 sticky draws of seeds 4040, 5050 and 6060; 342,
+# 338 and 349 called sticky) J went from 0.261, 0.195 and 0.224 to 0.248, 0.182 and 0.203,
+# S from 0.096, 0.091 and 0.084 to 0.095, 0.100 and 0.090 (UNSEEN_TRAVEL still 1.5).
+# Integrating loops still come back with J too small (0.43, 0.35 and 0.47): the valve stepped
+# on the loop's own OP every second (the development records' OP at 1 s, a cheat no record
+# allows) left J there 0.42 off (median signed error -0.32).
+# Weighing the residual's high frequencies (PV and the regressors through 1 - rho q^-1, rho
+# 0.7-1, a prediction-error fit with a first-order noise model) made J smaller still: 0.32
+# with rho 0.7, 0.82 with PV differenced.
+SUBSTEPS = 4
 # How far from the least loss a grid point may be and still lie in S's and J's ranges, in
 # samples x ln(L / L_least). A chi-squared with two degrees of freedom would say 6, but the
 # residuals are a slow load, not white noise: at 6, the true S fell in the range on 47 % of the
@@ -196,6 +219,21 @@ class ProcessFit:
         return (yy - float(gained.max())) / m
 
 
+def between_samples(op, fs, fd):
+    """MV of the revised model (friction fs and fd, % of travel) averaged over each sample's
+    interval, the valve driven by OP interpolated linearly SUBSTEPS times a sample: a real
+    valve slips between two records and the process answers MV over the whole interval, where
+    a valve stepped at the record's rate can only slip on a record (`SUBSTEPS`). MV[0] is the
+    valve's first position; MV[k] is the mean over (k - 1, k]."""
+    count = len(op)
+    fine = np.interp(np.arange((count - 1) * SUBSTEPS + 1) / SUBSTEPS, np.arange(count), op)
+    mv, _ = _simulate(fine, fs, fd, "revised", 1.0)
+    averaged = np.empty(count)
+    averaged[0] = mv[0]
+    averaged[1:] = mv[1:].reshape(count - 1, SUBSTEPS).mean(axis=1)
+    return averaged
+
+
 def vertex(below, at, above):
     """Where the parabola through three losses a grid step apart (the middle one least) is
     least, in steps from the middle one: -0.5 to 0.5, read on ln L (the likelihood's scale);
@@ -221,7 +259,7 @@ def refine(op, pv, s_apparent, process, gain_sign=None):
     losses = np.empty((S_POINTS, J_POINTS))
     for i, s in enumerate(stick_grid):
         for k, j in enumerate(s * slip_shares):
-            mv, _ = _simulate(op, (s + j) / 2, (s - j) / 2, "revised", 1.0)
+            mv = between_samples(op, (s + j) / 2, (s - j) / 2)
             losses[i, k] = processes.loss(mv)
     i, k = np.unravel_index(int(np.argmin(losses)), losses.shape)
     least = float(losses[i, k])

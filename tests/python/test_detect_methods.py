@@ -287,7 +287,9 @@ def test_the_fitted_valve_slips_between_records_and_is_averaged_over_the_interva
     # then moves with OP less fd: fine MV 50 x 6, 51, 51.25, 51.5, 51.75, 52, 52.25, 52.5.
     # MV[2] is the mean of fine steps 5-8, MV[3] of 9-12. Stepped at the record's rate the
     # valve would slip on record 2 to 51.5.
-    mv = quantify.between_samples(np.array([50.0, 51.0, 52.0, 53.0]), 1.25, 0.5)
+    fine_op = quantify.interpolated(np.array([50.0, 51.0, 52.0, 53.0]))
+    assert fine_op == pytest.approx(np.arange(50.0, 53.01, 0.25), abs=1e-12)
+    mv = quantify.between_samples(fine_op, 1.25, 0.5)
     assert mv == pytest.approx([50.0, 50.0, (50 + 51 + 51.25 + 51.5) / 4, 52.125], abs=1e-12)
 
 

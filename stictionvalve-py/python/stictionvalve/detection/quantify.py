@@ -219,15 +219,21 @@ class ProcessFit:
         return (yy - float(gained.max())) / m
 
 
-def between_samples(op, fs, fd):
-    """MV of the revised model (friction fs and fd, % of travel) averaged over each sample's
-    interval, the valve driven by OP interpolated linearly SUBSTEPS times a sample: a real
-    valve slips between two records and the process answers MV over the whole interval, where
-    a valve stepped at the record's rate can only slip on a record (`SUBSTEPS`). MV[0] is the
-    valve's first position; MV[k] is the mean over (k - 1, k]."""
+def interpolated(op):
+    """OP interpolated linearly SUBSTEPS times a sample, the records included: what
+    `between_samples` drives the valve with (once a record, for every trial valve)."""
     count = len(op)
-    fine = np.interp(np.arange((count - 1) * SUBSTEPS + 1) / SUBSTEPS, np.arange(count), op)
-    mv, _ = _simulate(fine, fs, fd, "revised", 1.0)
+    return np.interp(np.arange((count - 1) * SUBSTEPS + 1) / SUBSTEPS, np.arange(count), op)
+
+
+def between_samples(fine_op, fs, fd):
+    """MV of the revised model (friction fs and fd, % of travel) driven by `fine_op` (OP
+    `interpolated`) and averaged over each sample's interval: a real valve slips between two
+    records and the process answers MV over the whole interval, where a valve stepped at the
+    record's rate can only slip on a record (`SUBSTEPS`). MV[0] is the valve's first position;
+    MV[k] is the mean over (k - 1, k]."""
+    mv, _ = _simulate(fine_op, fs, fd, "revised", 1.0)
+    count = (len(fine_op) - 1) // SUBSTEPS + 1
     averaged = np.empty(count)
     averaged[0] = mv[0]
     averaged[1:] = mv[1:].reshape(count - 1, SUBSTEPS).mean(axis=1)
@@ -253,13 +259,13 @@ def refine(op, pv, s_apparent, process, gain_sign=None):
     L_least)), widened by half a grid step each way; the process gain held to `gain_sign`
     (None: free)."""
     processes = ProcessFit(pv, process, gain_sign)
-    op = np.ascontiguousarray(op, dtype=float)
+    fine_op = interpolated(np.asarray(op, dtype=float))
     stick_grid = s_apparent * np.geomspace(0.5, 4.0, S_POINTS)
     slip_shares = np.linspace(0.0, 1.0, J_POINTS)
     losses = np.empty((S_POINTS, J_POINTS))
     for i, s in enumerate(stick_grid):
         for k, j in enumerate(s * slip_shares):
-            mv = between_samples(op, (s + j) / 2, (s - j) / 2)
+            mv = between_samples(fine_op, (s + j) / 2, (s - j) / 2)
             losses[i, k] = processes.loss(mv)
     i, k = np.unravel_index(int(np.argmin(losses)), losses.shape)
     least = float(losses[i, k])

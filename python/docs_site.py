@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SOURCE = ROOT / "target" / "docs-src"
 SITE = ROOT / "target" / "docs"
 
-PAGES = ["interface", "models", "python", "platforms", "performance", "tests"]
+PAGES = ["interface", "models", "python", "detection-log", "platforms", "performance", "tests"]
 GUIDES = ["fmi-tools", "python-users", "datasets"]
 # What the API page documents, in order: (heading, [(directive, name)]).
 API = [

@@ -309,6 +309,83 @@ def _calls(cases, borderline):
     return len(called), sum(c.sticky for c in called)
 
 
+# The score's thresholds the benchmark also reads the verdict at (detect's own is
+# combine.STICTION_SCORE), with and without the Hammerstein test: what calling more loops
+# sticky would find, and what it would cost.
+OPERATING_SCORES = (0.1, 0.15, 0.2, 0.25, 0.3, 0.45, 0.6, 0.7)
+
+
+def called_at(detection, threshold, test):
+    """Whether `detect` would call the record sticky with the score's threshold at
+    `threshold`, with the Hammerstein test or (`test` False) without; what it cannot tell
+    stays so."""
+    return (detection.stiction is not None and bool(detection.cycle.get("oscillates"))
+            and combine.sticky(detection.score, detection.figures, threshold, test))
+
+
+def operating_points(cases):
+    """(threshold, test, readable sticky cycles called sticky, stiction-free records called
+    sticky, stiction-free records that pass the oscillation test called sticky) for each of
+    OPERATING_SCORES, with and without the test; shares, nan where there are none."""
+    visible = [c.detection for c in readable(cases)]
+    free = [c.detection for c in cases if not c.sticky]
+    cycling_free = [d for d in free if d.cycle.get("oscillates")]
+
+    def share(detections, threshold, test):
+        if not detections:
+            return math.nan
+        return float(np.mean([called_at(d, threshold, test) for d in detections]))
+
+    return [(threshold, test, share(visible, threshold, test), share(free, threshold, test),
+             share(cycling_free, threshold, test))
+            for test in (True, False) for threshold in OPERATING_SCORES]
+
+
+def operating_table(points):
+    rows = ["| score at least | Hammerstein test | readable sticky cycles called sticky | "
+            "stiction-free records called sticky | of those that cycle |",
+            "|---|---|---|---|---|"]
+    for threshold, test, found, false_alarms, cycling in points:
+        own = " (detect's)" if test and threshold == combine.STICTION_SCORE else ""
+        rows.append(f"| {threshold:g}{own} | {'yes' if test else 'no'} | {_share(found)} | "
+                    f"{_pct(false_alarms)} | {_share(cycling)} |")
+    return "\n".join(rows)
+
+
+def _pct(value):
+    return "n/a" if not math.isfinite(value) else f"{value:.1%}"
+
+
+def operating_figure(points, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.add_patch(plt.Rectangle((0, 95), 5, 5, color="tab:green", alpha=0.15,
+                               label="the issue's targets"))
+    for test, style in ((True, "o-"), (False, "s--")):
+        part = [p for p in points if p[1] is test]
+        ax.plot([100 * p[3] for p in part], [100 * p[2] for p in part], style,
+                label="with the Hammerstein test" if test else "the score alone")
+        labelled = set()
+        for threshold, _, found, false_alarms, _ in part:
+            at = (100 * false_alarms, 100 * found)
+            if at not in labelled:  # the lowest threshold of the points that coincide
+                labelled.add(at)
+                ax.annotate(f"{threshold:g}", at, fontsize=7, xytext=(3, -9),
+                            textcoords="offset points")
+    own = next(p for p in points if p[1] and p[0] == combine.STICTION_SCORE)
+    ax.plot(100 * own[3], 100 * own[2], "k*", ms=12, label="detect's verdict")
+    ax.set_xlabel("stiction-free records called sticky (%)")
+    ax.set_ylabel("readable sticky cycles called sticky (%)")
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
 def score_figure(cases, path):
     import matplotlib
 
@@ -340,6 +417,8 @@ def section(out_dir, count=BENCH_RECORDS):
     asked = scored(cases)
     measured = targets(cases)
     score_figure(cases, Path(out_dir) / "detect_scores.png")
+    points = operating_points(cases)
+    operating_figure(points, Path(out_dir) / "detect_operating.png")
     examples = []
     for kind in ("sticky", "external"):
         case = next((c for c in cases if c.kind == kind and c.oscillates
@@ -387,7 +466,14 @@ def section(out_dir, count=BENCH_RECORDS):
         period_table(cases),
         "Sticky records by J / sigma_load (how far the slip jump stands out of the load):",
         band_table(cases),
-        "![combined score by kind](detect_scores.png)", *examples,
+        "![combined score by kind](detect_scores.png)",
+        "The verdict at other thresholds of the score, with and without the Hammerstein test "
+        f"(a sticky record more or less moves the first column by {_share(1 / max(visible, 1))}"
+        "; detect's own threshold was chosen on the training records, and the development "
+        "seeds' figures are in docs/python.md):",
+        operating_table(points),
+        "![readable sticky cycles found against stiction-free records called sticky as the "
+        "threshold moves](detect_operating.png)", *examples,
     ]
     return "\n\n".join(text)
 

@@ -2,11 +2,12 @@
 the committed model asks only for figures the detector computes."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from bench import boosted_trees, train_combined
+from bench import boosted_trees, detect_benchmark, train_combined
 from stictionvalve.detection import combine, combined_model, features
 
 
@@ -87,3 +88,42 @@ def test_training_tries_the_hammerstein_test_at_other_thresholds():
     assert list(train_combined.seen(figures, 60, 20)) == [False, True]
     # At the verdict's own thresholds, the verdict's own rule.
     assert list(train_combined.seen(figures)) == [combine.valve_seen(f) for f in figures]
+
+
+def test_the_score_alone_at_another_threshold_skips_the_hammerstein_test():
+    no_valve = {"hammerstein": 1.0, "hammerstein_prediction": 1.0}
+    assert combine.sticky(0.3, no_valve, threshold=0.25, test=False) is True
+    assert combine.sticky(0.3, no_valve, threshold=0.25) is False  # the test still asked
+    assert combine.sticky(0.2, no_valve, threshold=0.25, test=False) is False
+    assert combine.sticky(math.nan, no_valve, threshold=0.0, test=False) is False
+
+
+def _case(sticky, stiction, score, simulated, oscillates=True, period=20.0):
+    detection = SimpleNamespace(stiction=stiction, score=score,
+                                cycle={"oscillates": oscillates, "period_samples": period},
+                                figures={"hammerstein": simulated,
+                                         "hammerstein_prediction": math.nan})
+    return SimpleNamespace(sticky=sticky, oscillates=oscillates, detection=detection)
+
+
+def test_the_benchmark_reads_the_verdict_at_other_thresholds_as_detect_would():
+    seen, unseen = 1e3, 0.0
+    cases = [
+        _case(True, True, 0.9, seen),  # found at every threshold up to 0.9
+        _case(True, False, 0.3, seen),  # found from 0.3 down
+        _case(True, False, 0.3, unseen),  # found from 0.3 down, by the score alone
+        _case(True, None, 0.9, seen, period=3.0),  # too few samples a cycle: not readable
+        _case(False, False, 0.0, math.nan, oscillates=False),  # no cycle: never called
+        _case(False, False, 0.2, unseen),  # an outside load: called by the score alone at 0.2
+        _case(False, None, 0.9, seen),  # cannot tell (a saturating OP): stays so
+    ]
+    # At detect's own threshold and with the test, the rule is detect's verdict.
+    for case in cases:
+        assert detect_benchmark.called_at(case.detection, combine.STICTION_SCORE,
+                                          True) is (case.detection.stiction is True)
+    points = {(t, test): rest for t, test, *rest in detect_benchmark.operating_points(cases)}
+    # Three readable sticky cycles; three stiction-free records, two of them cycling.
+    assert points[(0.2, True)] == pytest.approx([2 / 3, 0.0, 0.0])
+    assert points[(0.2, False)] == pytest.approx([1.0, 1 / 3, 1 / 2])
+    assert points[(0.45, True)] == pytest.approx([1 / 3, 0.0, 0.0])
+    assert points[(0.7, False)] == pytest.approx([1 / 3, 0.0, 0.0])

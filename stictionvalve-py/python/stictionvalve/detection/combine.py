@@ -94,9 +94,12 @@ def valve_seen(figures, fits=HAMMERSTEIN_FITS):
                for name, threshold, _ in fits)
 
 
-def sticky(score, figures):
-    """The combined verdict on a cycle's figures: the score and the Hammerstein test both."""
-    return math.isfinite(score) and score >= STICTION_SCORE and valve_seen(figures)
+def sticky(score, figures, threshold=STICTION_SCORE, test=True):
+    """The combined verdict on a cycle's figures: the score at `threshold` or more and the
+    Hammerstein test both (`test` False: the score alone; the benchmark's other operating
+    points, `detect_benchmark.operating_points`, are read so)."""
+    return (math.isfinite(score) and score >= threshold
+            and (not test or valve_seen(figures)))
 
 
 def leaf(tree, figures):

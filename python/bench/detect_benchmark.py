@@ -467,10 +467,12 @@ def section(out_dir, count=BENCH_RECORDS):
         "Sticky records by J / sigma_load (how far the slip jump stands out of the load):",
         band_table(cases),
         "![combined score by kind](detect_scores.png)",
-        "The verdict at other thresholds of the score, with and without the Hammerstein test "
-        f"(a sticky record more or less moves the first column by {_share(1 / max(visible, 1))}"
-        "; detect's own threshold was chosen on the training records, and the development "
-        "seeds' figures are in docs/python.md):",
+        "The verdict at other thresholds of the score, with and without the Hammerstein test. "
+        f"This mix holds {visible} readable sticky cycles, so one more or less moves the first "
+        f"column by {_share(1 / max(visible, 1))}: read at the same thresholds, the "
+        "development seeds' 1189 and the held-out seed's 463 sticky draws with a readable "
+        "cycle say that none reaches 95 % with at most 5 % (docs/python.md). detect's own "
+        "threshold was chosen on the training records:",
         operating_table(points),
         "![readable sticky cycles found against stiction-free records called sticky as the "
         "threshold moves](detect_operating.png)", *examples,

@@ -319,8 +319,8 @@ def called_at(detection, threshold, test):
     """Whether `detect` would call the record sticky with the score's threshold at
     `threshold`, with the Hammerstein test or (`test` False) without; what it cannot tell
     stays so."""
-    return (detection.stiction is not None and bool(detection.cycle.get("oscillates"))
-            and combine.sticky(detection.score, detection.figures, threshold, test))
+    return detection.stiction is not None and combine.sticky(
+        detection.score, detection.figures, detection.cycle.get("oscillates"), threshold, test)
 
 
 def operating_points(cases):

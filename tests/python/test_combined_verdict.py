@@ -77,7 +77,7 @@ def test_a_sticky_call_needs_the_score_and_either_fit_of_the_hammerstein_test(sc
                                                                                 predicted,
                                                                                 sticky):
     figures = {"hammerstein": simulated, "hammerstein_prediction": predicted}
-    assert combine.sticky(score, figures) is sticky
+    assert combine.sticky(score, figures, True) is sticky
 
 
 def test_training_tries_the_hammerstein_test_at_other_thresholds():
@@ -92,10 +92,12 @@ def test_training_tries_the_hammerstein_test_at_other_thresholds():
 
 def test_the_score_alone_at_another_threshold_skips_the_hammerstein_test():
     no_valve = {"hammerstein": 1.0, "hammerstein_prediction": 1.0}
-    assert combine.sticky(0.3, no_valve, threshold=0.25, test=False) is True
-    assert combine.sticky(0.3, no_valve, threshold=0.25) is False  # the test still asked
-    assert combine.sticky(0.2, no_valve, threshold=0.25, test=False) is False
-    assert combine.sticky(math.nan, no_valve, threshold=0.0, test=False) is False
+    assert combine.sticky(0.3, no_valve, True, threshold=0.25, test=False) is True
+    assert combine.sticky(0.3, no_valve, True, threshold=0.25) is False  # the test still asked
+    assert combine.sticky(0.2, no_valve, True, threshold=0.25, test=False) is False
+    assert combine.sticky(math.nan, no_valve, True, threshold=0.0, test=False) is False
+    # A loop that does not cycle is never sticky, whatever its figures say.
+    assert combine.sticky(0.99, {"hammerstein": 1e3}, False) is False
 
 
 def _case(sticky, stiction, score, simulated, oscillates=True, period=20.0):

@@ -196,7 +196,7 @@ def detect(op, pv, ts=None, *, time=None, sp=None, process=None, op_range=None,
                          "its shape; a record sampled at least "
                          f"{MIN_PERIOD_SAMPLES / cycle.period:.2g} times faster can tell",
                          methods=found, period=cycle.period * record.ts, **base)
-    stiction = bool(cycle.oscillates) and combine.sticky(score, figures)
+    stiction = combine.sticky(score, figures, cycle.oscillates)
     detection = Detection(stiction, score, combine.reason(found, stiction, cycle.period *
                                                            record.ts, score), methods=found,
                           period=cycle.period * record.ts, **base)

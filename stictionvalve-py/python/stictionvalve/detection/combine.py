@@ -94,11 +94,12 @@ def valve_seen(figures, fits=HAMMERSTEIN_FITS):
                for name, threshold, _ in fits)
 
 
-def sticky(score, figures, threshold=STICTION_SCORE, test=True):
-    """The combined verdict on a cycle's figures: the score at `threshold` or more and the
-    Hammerstein test both (`test` False: the score alone; the benchmark's other operating
-    points, `detect_benchmark.operating_points`, are read so)."""
-    return (math.isfinite(score) and score >= threshold
+def sticky(score, figures, oscillates, threshold=STICTION_SCORE, test=True):
+    """The combined verdict on a cycle's figures: the loop oscillates (`oscillation`), the
+    score is at `threshold` or more and the Hammerstein test passes (`test` False: the score
+    alone; the benchmark's other operating points, `detect_benchmark.operating_points`, are
+    read so)."""
+    return (bool(oscillates) and math.isfinite(score) and score >= threshold
             and (not test or valve_seen(figures)))
 
 

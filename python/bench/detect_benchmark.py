@@ -52,6 +52,12 @@ ORDERS = ("first order", "second lag")
 # below and above SHORT_PERIOD (where a cycle's shape is barely read).
 OUTSIDE_PERIOD = (4.0, 120.0)
 SHORT_PERIOD = 12.0
+# A detuned controller's gain, as a share of the tuned one's (SIMC, `distribution`), log-uniform:
+# most plant loops are tuned slower than a rule gives. The sweep's loops are all tuned so, and
+# so were the combined model's training records until stop 44; on 1500 sticky draws of seed
+# 4040 detuned so, `detect` then found 64 % of the 185 readable cycles (integrating loops 56
+# of 113) against 85 % of the same draws' 200 as drawn (`detuned_benchmark.py`).
+DETUNED_GAIN = (0.25, 0.6)
 PERIOD_BANDS = (f"{OUTSIDE_PERIOD[0]:g}-{SHORT_PERIOD:g}",
                 f"{SHORT_PERIOD:g}-{OUTSIDE_PERIOD[1]:g}")
 
@@ -94,11 +100,21 @@ def measurement_lag(seed, index, spec):
     return bool(rng.uniform() < LAGGED_SHARE), lag
 
 
-def draw_case(seed, index, samples, kind=None, external_period=outside_period, lagged=None):
+def detuning(seed, index):
+    """The factor on record `index`'s controller gain when it is detuned (DETUNED_GAIN), from
+    a generator of its own, so that the record's other draws stay as they are."""
+    rng = np.random.default_rng(np.random.SeedSequence([seed, index, 4]))
+    low, high = DETUNED_GAIN
+    return math.exp(rng.uniform(math.log(low), math.log(high)))
+
+
+def draw_case(seed, index, samples, kind=None, external_period=outside_period, lagged=None,
+              detuned=False):
     """(kind, artefact, PlantRecord) of record `index`; `kind` given, the record is of that
     kind, with the rest drawn as for any record; `external_period(rng)` draws the outside
     load's period in samples; PV is measured through `measurement_lag` where it draws so,
-    or, `lagged` True or False, on every record or none."""
+    or, `lagged` True or False, on every record or none; `detuned`: the controller's gain
+    is cut by `detuning` (not for the kind "tuning", whose gain is the point)."""
     rng = np.random.default_rng(np.random.SeedSequence([seed, index, 2]))
     drawn = KINDS[int(rng.choice(len(KINDS), p=[p for _, p in KINDS]))][0]
     kind = kind or drawn
@@ -133,6 +149,8 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period, l
         margin = gain_margin(tuned_for_lag(spec, lag), lag)
         controller_gain = (margin if math.isfinite(margin) else 3.0) * float(
             rng.uniform(0.75, 0.95))
+    elif detuned:
+        controller_gain = detuning(seed, index)
     record = plant_record(seed, index, samples, Artefacts(**options),
                           stiction=kind == "sticky", friction=friction,
                           controller_gain=controller_gain)
@@ -140,14 +158,15 @@ def draw_case(seed, index, samples, kind=None, external_period=outside_period, l
 
 
 def study(count=BENCH_RECORDS, seed=BENCH_SEED, samples=751, lagged=None, kind=None,
-          cycling_only=False, with_sp=True):
-    """The benchmark's Cases of records 0 to `count` - 1 of `seed`; `lagged` and `kind` as
-    `draw_case` takes them. `cycling_only`: only the records whose PV cycles, `detect` run on
-    no other (the quantifier benchmark's sticky draws, most of which do not cycle);
-    `with_sp`: `detect` is given the set point, as a user gives it where it moves."""
+          cycling_only=False, with_sp=True, detuned=False):
+    """The benchmark's Cases of records 0 to `count` - 1 of `seed`; `lagged`, `kind` and
+    `detuned` as `draw_case` takes them. `cycling_only`: only the records whose PV cycles,
+    `detect` run on no other (the quantifier benchmark's sticky draws, most of which do not
+    cycle); `with_sp`: `detect` is given the set point, as a user gives it where it moves."""
     cases = []
     for index in range(count):
-        drawn, artefact, record = draw_case(seed, index, samples, kind=kind, lagged=lagged)
+        drawn, artefact, record = draw_case(seed, index, samples, kind=kind, lagged=lagged,
+                                            detuned=detuned)
         oscillates = oscillation.find(record.pv_true).oscillates
         if cycling_only and not oscillates:
             continue

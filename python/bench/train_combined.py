@@ -8,7 +8,9 @@ upstream sticky valve's lagged square wave), behind aggressive tuning; compressi
 quantisation, slow sampling, cascade set points, set-point steps) drawn with a seed of their
 own (TRAINING_SEED), so the benchmark's records (its own seed) are held out. Each loop is
 drawn twice: as the sweep makes it (first order or integrating, with dead time) and measured
-through a second lag (`detect_benchmark.measurement_lag`), as most plant loops are. Trained on
+through a second lag (`detect_benchmark.measurement_lag`), as most plant loops are. One loop
+in DETUNED_EVERY (both of its records) has its controller detuned (`detect_benchmark.detuning`:
+the gain at 25-60 % of the rule's), as many plant loops are. Trained on
 first-order loops only, the logistic model of stop 36 found 51 of 76 readable sticky cycles of
 the development seeds' lagged records (4040, 5050: 600 each) and 84 of 99 of the first-order
 ones (3033, 4040, 5050), with 8 of 667 and 18 of 1003 false alarms; trained on both, 54 and
@@ -41,6 +43,9 @@ from stictionvalve.detection import combine, detect, features, oscillation  # no
 TRAINING_SEED = 7001
 LOOPS = 9000
 FOLDS = 5
+# Every third loop detuned (from stop 44; before, none: on detuned sticky loops the trees
+# then found a quarter fewer of the readable cycles, `detect_benchmark.DETUNED_GAIN`).
+DETUNED_EVERY = 3
 # The figures the model reads. The oscillation test's regularity and correlation are left out:
 # how regular a cycle from outside is depends on how this benchmark draws its disturbances,
 # not on the valve, and a model that learned it would not carry over to a plant.
@@ -64,7 +69,7 @@ def training_period(rng):
 def example(seed, lagged, index, samples=751):
     """(figures, label) of one record, or None where it does not reach the model."""
     _, _, record = draw_case(seed, index, samples, external_period=training_period,
-                             lagged=lagged)
+                             lagged=lagged, detuned=index % DETUNED_EVERY == 0)
     found = detect(record.op, record.pv, time=record.time, quantify_friction=False)
     # The model decides only on records that pass the oscillation test (the verdict's
     # gate), so it learns on those alone.

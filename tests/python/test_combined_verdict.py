@@ -129,3 +129,24 @@ def test_the_benchmark_reads_the_verdict_at_other_thresholds_as_detect_would():
     assert points[(0.2, False)] == pytest.approx([1.0, 1 / 3, 1 / 2])
     assert points[(0.45, True)] == pytest.approx([1 / 3, 0.0, 0.0])
     assert points[(0.7, False)] == pytest.approx([1 / 3, 0.0, 0.0])
+
+
+def test_a_detuned_record_is_the_same_loop_behind_a_slower_controller():
+    low, high = detect_benchmark.DETUNED_GAIN
+    kinds = set()
+    for index in range(12):
+        kind, artefact, tuned = detect_benchmark.draw_case(9, index, 200)
+        kind_d, artefact_d, detuned = detect_benchmark.draw_case(9, index, 200, detuned=True)
+        kinds.add(kind)
+        assert (kind_d, artefact_d, detuned.spec) == (kind, artefact, tuned.spec)
+        assert np.array_equal(detuned.op, tuned.op) is (kind == "tuning")
+        factor = detect_benchmark.detuning(9, index)
+        assert low <= factor <= high
+        if kind != "tuning":
+            # The same loop, its PI's gain (and so its integral gain) times the factor.
+            again = detect_benchmark.plant_record(9, index, 200, detuned.artefacts,
+                                                  stiction=tuned.sticky,
+                                                  friction=(tuned.spec.S, tuned.spec.J),
+                                                  controller_gain=factor)
+            assert np.array_equal(again.op, detuned.op)
+    assert {"sticky", "clean"} <= kinds

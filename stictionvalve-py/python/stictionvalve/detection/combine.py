@@ -26,6 +26,13 @@ seeds (4040 and 5050's sticky draws, 765 cycles; the benchmark's mix of seeds 40
 114 and let 17 through, the trees 670 and 122 and 18. A sticky level loop's OP is rounded
 where a self-regulating loop's is a triangle, and a tree can read one figure where another
 says which loop it is.
+
+Since stop 44 a third of the training loops are detuned (`train_combined.DETUNED_EVERY`: the
+PI's gain at 25-60 % of the rule's, as many plant loops run). Trained on loops all tuned by the
+rule, the trees found 64 % of the readable sticky cycles of 1500 sticky draws of seed 4040
+detuned (118 of 185; integrating loops 56 of 113), against 85 % of the same draws tuned (170
+of 200); retrained, 77 % (142 of 185; 80 of 113) and 86 % (171 of 200), with as many
+stiction-free records called sticky (`python/bench/detuned_benchmark.py`).
 """
 
 import math
@@ -33,18 +40,24 @@ import math
 from . import combined_model
 
 # Chosen on the training records' out-of-fold scores (python/bench/train_combined.py prints
-# the tables), never the benchmark's: of the 3757 that cycle in 4 samples or more (9000 loops,
-# each first order and through a second lag; outside loads a third each sines, triangles and
-# lagged square waves), with the Hammerstein test, 913 of the 1035 sticky ones are called
-# sticky and 103 of the 2722 stiction-free ones at 0.4, 904 and 89 at 0.45, 888 and 74 at 0.5.
-# 0.45: the calls scoring 0.40-0.45 were sticky 9 times in 23, fewer than half; those scoring
-# 0.45-0.50, 16 in 31. Most stiction-free records do not cycle, so of them all it is less.
+# the tables), never the benchmark's. Retrained at stop 44 with a third of the loops detuned:
+# of the 3872 that cycle in 4 samples or more (9000 loops, each first order and through a
+# second lag; outside loads a third each sines, triangles and lagged square waves), with the
+# Hammerstein test, 872 of the 1026 sticky ones are called sticky and 124 of the 2846
+# stiction-free ones at 0.4, 861 and 110 at 0.45, 852 and 90 at 0.5. The calls scoring
+# 0.45-0.50 were sticky 9 times in 29, those scoring 0.50-0.55 18 in 30, which asks for 0.5;
+# but on the development seeds (788 readable sticky cycles of 4040 and 5050, the 1337
+# stiction-free records of the four benchmark mixes) 0.5 found 5 fewer cycles for 1 fewer
+# false alarm, and 0.45 stays. (Before, trained on loops all tuned by the rule: 913 and 103 at
+# 0.4, 904 and 89 at 0.45; 0.40-0.45 sticky 9 times in 23, 0.45-0.50 16 in 31.) Most
+# stiction-free records do not cycle, so of them all it is less.
 STICTION_SCORE = 0.45
-# How sure a sticky call is. Of the training records' calls (out of fold), 819 of the 856
-# that score 0.7 or more are sticky, and 85 of the 137 that score between STICTION_SCORE and
-# 0.7; on the development seeds' benchmark mix (4040, 5050, 6060, 3033), 109 of 116 and 13 of
-# 23. So a call under SURE_SCORE is said to be borderline: little better than a coin toss,
-# worth a travel test before the valve is pulled.
+# How sure a sticky call is. Of the training records' calls (out of fold), 758 of the 807
+# that score 0.7 or more are sticky, and 103 of the 164 that score between STICTION_SCORE and
+# 0.7; on the development seeds' benchmark mix (4040, 5050, 6060, 3033), 107 of 111 and 15 of
+# 29 (before stop 44's retraining: 819 of 856 and 85 of 137; 109 of 116 and 13 of 23). So a
+# call under SURE_SCORE is said to be borderline: little better than a coin toss, worth a
+# travel test before the valve is pulled.
 SURE_SCORE = 0.7
 BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 
@@ -66,7 +79,10 @@ BORDERLINE_RIGHT = "about six in ten"  # of the sticky calls under SURE_SCORE
 # 60, as at stop 39): on the sticky draws of 4040 and 5050, 680 of 765 cycles found against
 # 670; on the benchmark mix, 122 of 135 sticky cycles as before, and 17 of 413 stiction-free
 # ones against 18. Both at 30 found 684 of the 765 and let 19 through, and the simulation
-# saw a valve in the linear level loop above.
+# saw a valve in the linear level loop above. Retrained at stop 44 (a third of the loops
+# detuned; 3872 cycles, 1026 sticky), the simulation at 60: the prediction at 60 835 and 106,
+# at 30 861 and 110, at 20 868 and 111; the simulation at 100 849 and 95, both at 30 881 and
+# 120, without the test 898 and 129: the thresholds stay.
 # Before (stops 38-39, the score a logistic model of the shape alone and then the trees at
 # 0.4): 60 for either; with the simulated fit holding the gain's sign, at 30, 293 of the
 # training's 360 sticky cycles called and 65 stiction-free ones, at 60 282 and 51. The

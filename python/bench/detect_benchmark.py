@@ -285,6 +285,18 @@ def readable(cases):
     return [c for c in cases if c.sticky and c.oscillates and legible(c.detection)]
 
 
+def found_sentence(found):
+    """How many of the readable sticky Cases `found` are called sticky, in all and by
+    process, as text (the lagged and detuned benchmarks print it)."""
+    called = sum(c.detection.stiction is True for c in found)
+    parts = []
+    for process, name in (("fopdt", "self-regulating"), ("integrating", "integrating")):
+        part = [c.detection.stiction is True for c in found if c.process == process]
+        parts.append(f"{name} {sum(part)} of {len(part)}")
+    return (f"readable sticky cycles called sticky {called} of {len(found)} "
+            f"({called / max(len(found), 1):.0%}: {', '.join(parts)})")
+
+
 def targets(cases):
     """The issue's synthetic targets, measured: (detected share of cycling sticky records,
     called-sticky share of stiction-free ones, median |S error| / S and |J error| / J where

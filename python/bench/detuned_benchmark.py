@@ -10,7 +10,7 @@ the held-out 2026 is measured: python python/bench/detuned_benchmark.py [STICKY]
 
 import sys
 
-from detect_benchmark import readable, study
+from detect_benchmark import found_sentence, readable, study
 
 FREE_KINDS = ("external", "clean")
 
@@ -18,21 +18,13 @@ FREE_KINDS = ("external", "clean")
 def summary(sticky, free):
     """Readable sticky cycles called sticky, by process; stiction-free records called sticky,
     by kind, and of those that cycle."""
-    found = readable(sticky)
-    called = sum(c.detection.stiction is True for c in found)
-    processes = []
-    for process, name in (("fopdt", "self-regulating"), ("integrating", "integrating")):
-        part = [c.detection.stiction is True for c in found if c.process == process]
-        processes.append(f"{name} {sum(part)} of {len(part)}")
     alarms = [c for c in free if c.detection.stiction is True]
     cycling = [c for c in free if c.detection.cycle.get("oscillates")]
     kinds = [f"{kind} {sum(c.kind == kind for c in alarms)} of "
              f"{sum(c.kind == kind for c in free)}" for kind in FREE_KINDS]
-    return (f"readable sticky cycles called sticky {called} of {len(found)} "
-            f"({called / max(len(found), 1):.0%}: {', '.join(processes)}); stiction-free "
-            f"called sticky {len(alarms)} of {len(free)} ({len(alarms) / max(len(free), 1):.1%}:"
-            f" {', '.join(kinds)}; {len(cycling)} of them cycle)")
-
+    return (f"{found_sentence(readable(sticky))}; stiction-free called sticky {len(alarms)} "
+            f"of {len(free)} ({len(alarms) / max(len(free), 1):.1%}: {', '.join(kinds)}; "
+            f"{len(cycling)} of them cycle)")
 
 def main():
     sticky_count = int(sys.argv[1]) if len(sys.argv) > 1 else 1500

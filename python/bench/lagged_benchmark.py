@@ -8,27 +8,18 @@ benchmark's held-out 2026: python python/bench/lagged_benchmark.py [RECORDS] [SE
 
 import sys
 
-from detect_benchmark import readable, study
+from detect_benchmark import found_sentence, readable, study
 
 
 def summary(cases):
     """Readable sticky cycles called sticky, by process; stiction-free records called sticky,
     by kind."""
-    found = readable(cases)
     free = [c for c in cases if not c.sticky]
-    called = sum(c.detection.stiction is True for c in found)
     alarms = sum(c.detection.stiction is True for c in free)
-    processes = []
-    for process, name in (("fopdt", "self-regulating"), ("integrating", "integrating")):
-        part = [c.detection.stiction is True for c in found if c.process == process]
-        processes.append(f"{name} {sum(part)} of {len(part)}")
     kinds = [f"{kind} {sum(c.detection.stiction is True for c in free if c.kind == kind)}"
              for kind in ("clean", "external", "tuning")]
-    return (f"readable sticky cycles called sticky {called} of {len(found)} "
-            f"({called / max(len(found), 1):.0%}: {', '.join(processes)}); stiction-free "
-            f"called sticky {alarms} of {len(free)} ({alarms / len(free):.1%}: "
-            f"{', '.join(kinds)})")
-
+    return (f"{found_sentence(readable(cases))}; stiction-free called sticky {alarms} of "
+            f"{len(free)} ({alarms / len(free):.1%}: {', '.join(kinds)})")
 
 def main():
     count = int(sys.argv[1]) if len(sys.argv) > 1 else 600

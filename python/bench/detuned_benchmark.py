@@ -26,6 +26,7 @@ def summary(sticky, free):
             f"of {len(free)} ({len(alarms) / max(len(free), 1):.1%}: {', '.join(kinds)}; "
             f"{len(cycling)} of them cycle)")
 
+
 def main():
     sticky_count = int(sys.argv[1]) if len(sys.argv) > 1 else 1500
     free_count = int(sys.argv[2]) if len(sys.argv) > 2 else 200

@@ -21,6 +21,7 @@ def summary(cases):
     return (f"{found_sentence(readable(cases))}; stiction-free called sticky {alarms} of "
             f"{len(free)} ({alarms / len(free):.1%}: {', '.join(kinds)})")
 
+
 def main():
     count = int(sys.argv[1]) if len(sys.argv) > 1 else 600
     seed = int(sys.argv[2]) if len(sys.argv) > 2 else 4040

@@ -23,6 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import closed_loop  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent / "bench"))
 import detect_benchmark  # noqa: E402
+import detuned_benchmark  # noqa: E402
 import detect_example  # noqa: E402
 import dataset_report  # noqa: E402
 import fit_report  # noqa: E402
@@ -373,6 +374,7 @@ def main():
         dataset = dataset_report.section(OUT, ROOT / "target" / "dataset" / "report-sweep")
     with stage("detect: the example record and the benchmark of detectors"):
         detection = "\n\n".join((detect_example.section(OUT), detect_benchmark.section(OUT),
+                                   detuned_benchmark.section(),
                                    quantify_benchmark.section(OUT)))
     with stage("the pages"):
         write_pages(table, time_pngs, phase_pngs, closed_loop.markdown(loop_rows), fmi3, fits,

@@ -66,3 +66,7 @@ def main():
     seed = int(sys.argv[3]) if len(sys.argv) > 3 else 4040
     for name, sticky, free in tunings(sticky_count, free_count, seed):
         print(f"seed {seed}, {name}: {summary(sticky, free)}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -2,6 +2,10 @@
 the committed model asks only for figures the detector computes."""
 
 import math
+import os
+from pathlib import Path
+import subprocess
+import sys
 from types import SimpleNamespace
 
 import numpy as np
@@ -150,3 +154,17 @@ def test_a_detuned_record_is_the_same_loop_behind_a_slower_controller():
                                                   controller_gain=factor)
             assert np.array_equal(again.op, detuned.op)
     assert {"sticky", "clean"} <= kinds
+
+
+def test_the_detuned_benchmark_prints_both_tunings_when_run():
+    # As a script it printed nothing once: a refactor had dropped its call of main.
+    root = Path(__file__).resolve().parents[2]
+    env = {**os.environ, "PYTHONPATH": str(root / "python")}
+    done = subprocess.run([sys.executable, str(root / "python" / "bench" /
+                                               "detuned_benchmark.py"), "30", "2", "4040"],
+                          capture_output=True, text=True, env=env, timeout=300)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert [line.split(":")[0] for line in lines] == ["seed 4040, as drawn",
+                                                       "seed 4040, detuned"]
+    assert all("readable sticky cycles called sticky" in line for line in lines)

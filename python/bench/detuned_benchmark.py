@@ -20,10 +20,15 @@ REPORT_STICKY = 600
 REPORT_FREE = 100
 
 
+def called_sticky(cases):
+    """The Cases `detect` calls sticky."""
+    return [c for c in cases if c.detection.stiction is True]
+
+
 def summary(sticky, free):
     """Readable sticky cycles called sticky, by process; stiction-free records called sticky,
     by kind, and of those that cycle."""
-    alarms = [c for c in free if c.detection.stiction is True]
+    alarms = called_sticky(free)
     cycling = [c for c in free if c.detection.cycle.get("oscillates")]
     kinds = [f"{kind} {sum(c.kind == kind for c in alarms)} of "
              f"{sum(c.kind == kind for c in free)}" for kind in FREE_KINDS]
@@ -48,8 +53,8 @@ def section(sticky_count=REPORT_STICKY, free_count=REPORT_FREE, seed=BENCH_SEED)
             "records | called sticky |", "|---|---|---|---|---|"]
     for name, sticky, free in tunings(sticky_count, free_count, seed):
         found = readable(sticky)
-        called = sum(c.detection.stiction is True for c in found)
-        alarms = sum(c.detection.stiction is True for c in free)
+        called = len(called_sticky(found))
+        alarms = len(called_sticky(free))
         rows.append(f"| {name} | {len(found)} | {called} ({called / max(len(found), 1):.0%}) "
                     f"| {len(free)} | {alarms} ({alarms / max(len(free), 1):.1%}) |")
     return "\n\n".join([
